@@ -453,3 +453,79 @@ fn results_serialise_to_json() {
     let c = classify_patient(&SpineCondition::default(), 20.0 * DEG).unwrap();
     assert!(serde_json::to_string(&c).unwrap().contains("\"label\":\"N\""));
 }
+
+// ---------------------------------------------------------------- CLI (the built binary)
+
+fn hipspine(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(args).output().expect("run hipspine")
+}
+
+/// Every implant parameter is an option of the cup commands, and the CLI's answer is the
+/// library's on the same motion.
+#[test]
+fn cli_cup_commands_take_every_implant_parameter() {
+    let out = hipspine(&["aid", "--stem-anteversion", "25", "--neck-mm", "10", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let cli_min = v["min_aid_deg"].as_f64().unwrap();
+
+    let sol = hipspine::sts::SitToStand::new()
+        .solve(&hipspine::sts::Scenario::named("normal").unwrap(), &hipspine::sts::StsSettings::default())
+        .unwrap();
+    let motion = sol.result.hip_motion().unwrap();
+    let cup = CupOrientation::from_degrees(42.0, 23.0);
+    let custom = Implant { stem_anteversion_rad: 25.0 * DEG, neck_diameter_mm: 10.0, ..Implant::default() };
+    let lib_min = aid_trajectory(&custom, &cup, &motion).unwrap().minimum.aid_rad.to_degrees();
+    let default_min = aid_trajectory(&Implant::default(), &cup, &motion).unwrap().minimum.aid_rad.to_degrees();
+    assert!((cli_min - lib_min).abs() < 1e-6, "CLI {cli_min} vs library {lib_min}");
+    assert!((cli_min - default_min).abs() > 1.0, "the options changed nothing: {cli_min} vs {default_min}");
+}
+
+#[test]
+fn cli_implant_options_are_refused_by_name_and_range_before_any_solve() {
+    for (args, want) in [
+        (vec!["aid", "--neck-mm", "30"], "`--neck-mm` must be greater than 0 and less than the head (28 mm)"),
+        (vec!["optimize-cup", "--stem-anteversion", "60"], "`--stem-anteversion` must be between -30 and 45°"),
+        (vec!["lewinnek", "--cup-opening", "abc"], "`--cup-opening` must be a number between 140 and 200°"),
+        (vec!["table10", "--head-mm", "50"], "`--head-mm` must be between 22 and 40 mm"),
+        (vec!["table10", "--sitting-knee", "130"], "`--sitting-knee` must be between 60 and 120°"),
+        (vec!["aid", "--stem-antversion", "20"], "unknown option `--stem-antversion`"),
+    ] {
+        let t = std::time::Instant::now();
+        let out = hipspine(&args);
+        assert!(!out.status.success(), "{args:?} must fail");
+        let e = String::from_utf8(out.stderr).unwrap();
+        assert!(e.contains(want), "{args:?}: {e}");
+        assert!(out.stdout.is_empty());
+        // refused before the sit-to-stand is solved (a solve takes 0.2 s or more)
+        assert!(t.elapsed().as_secs_f64() < 5.0);
+    }
+}
+
+#[test]
+fn cli_help_after_a_command_prints_the_help() {
+    let out = hipspine(&["optimize-cup", "--help"]);
+    assert!(out.status.success());
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert!(s.contains("--stem-anteversion") && s.contains("--sitting-knee"), "{s}");
+}
+
+/// `hipspine lewinnek | head -3` must end quietly when `head` closes the pipe, not panic.
+#[cfg(unix)]
+#[test]
+fn cli_output_into_a_closed_pipe_ends_without_a_panic() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hipspine"))
+        .args(["lewinnek", "--grid", "10", "--step", "0.2", "--json"]) // 101 × 101 cups: far more than a pipe buffer
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take()); // close the reading end, as `head` does
+    let out = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(!e.contains("panicked"), "{e}");
+}

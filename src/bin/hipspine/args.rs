@@ -78,7 +78,11 @@ impl Args {
 }
 
 pub fn parse_number(name: &str, s: &str, lo: f64, hi: f64, unit: &str) -> Result<f64, String> {
-    let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+    let unit = match unit {
+        "" => String::new(),
+        "°" => unit.to_string(),
+        _ => format!(" {unit}"),
+    };
     match s.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v >= lo && v <= hi => Ok(v),
         Ok(_) => Err(format!("`--{name}` must be between {lo} and {hi}{unit}, got {s}")),

@@ -1,13 +1,17 @@
 //! `aid`, `optimize-cup`, `lewinnek`, `table10`: the impingement analysis of a predicted motion.
 
 use crate::args::{parse_number, Args};
+use crate::implant_args::implant_from_args;
 use crate::scenario_args::{scenario_from_args, settings_from_args};
-use hipspine::implant::{aid_trajectory, classify_patient, optimise_cup, scan_orientations, CupOrientation, Implant, OptimiserSettings, OrientationGrid};
-use hipspine::sts::{SitToStand, StsResult, StsSettings};
+use hipspine::implant::{aid_trajectory, classify_patient, optimise_cup, scan_orientations, CupOrientation, OptimiserSettings, OrientationGrid};
+use hipspine::sts::{SitToStand, StsResult};
 
+/// Reads the motion options, then refuses any option left unread (before the solve, so a typo
+/// costs no time), then solves.
 fn simulate(args: &Args) -> Result<StsResult, String> {
     let scenario = scenario_from_args(args)?;
     let settings = settings_from_args(args)?;
+    args.finish()?;
     let mut sts = SitToStand::new();
     let solution = sts.solve(&scenario, &settings).map_err(|e| e.to_string())?;
     if solution.result.status != "converged" {
@@ -27,10 +31,10 @@ pub fn run_aid(raw: &[String]) -> Result<(), String> {
     let inc = args.number("inclination", 42.0, 0.0, 90.0, "deg")?;
     let ant = args.number("anteversion", 23.0, -45.0, 70.0, "deg")?;
     let as_json = args.flag("json");
+    let implant = implant_from_args(&args)?;
     let r = simulate(&args)?;
-    args.finish()?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
-    let t = aid_trajectory(&Implant::default(), &CupOrientation::from_degrees(inc, ant), &motion).map_err(|e| e.to_string())?;
+    let t = aid_trajectory(&implant, &CupOrientation::from_degrees(inc, ant), &motion).map_err(|e| e.to_string())?;
     let aid_deg: Vec<f64> = t.aid_rad.iter().map(|a| a.to_degrees()).collect();
     if as_json {
         return json(&serde_json::json!({
@@ -71,9 +75,8 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
         }
     };
     let as_json = args.flag("json");
+    let implant = implant_from_args(&args)?;
     let r = simulate(&args)?;
-    args.finish()?;
-    let implant = Implant::default();
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
     let rec = optimise_cup(&implant, &motion, &OptimiserSettings::with_inclination_range_deg(lo, hi)).map_err(|e| e.to_string())?;
     let two = optimise_cup(&implant, &motion, &OptimiserSettings::two_angle_clinical_box()).map_err(|e| e.to_string())?;
@@ -121,12 +124,12 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
 /// `hipspine lewinnek`: the minimum AID over the Lewinnek zone and the impinging orientations.
 pub fn run_lewinnek(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json"])?;
-    let step = args.number("step", 1.0, 0.1, 5.0, "deg")?;
+    let step = args.number("step", 1.0, 0.2, 5.0, "deg")?; // 0.2°: 101 × 101 cups, within the scan's limit
     let as_json = args.flag("json");
+    let implant = implant_from_args(&args)?;
     let r = simulate(&args)?;
-    args.finish()?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
-    let scan = scan_orientations(&Implant::default(), &motion, &OrientationGrid::lewinnek(step.to_radians())).map_err(|e| e.to_string())?;
+    let scan = scan_orientations(&implant, &motion, &OrientationGrid::lewinnek(step.to_radians())).map_err(|e| e.to_string())?;
     let incs: Vec<f64> = scan.inclination_rad.iter().map(|v| v.to_degrees()).collect();
     let ants: Vec<f64> = scan.anteversion_rad.iter().map(|v| v.to_degrees()).collect();
     let grid: Vec<Vec<f64>> = (0..incs.len()).map(|i| (0..ants.len()).map(|j| scan.min_aid(i, j).to_degrees()).collect()).collect();
@@ -173,8 +176,10 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
         Some(_) => Some(args.integer("grid", 30, 8, 200)?),
     };
     let as_json = args.flag("json");
+    let implant = implant_from_args(&args)?;
+    let settings = settings_from_args(&args)?;
     args.finish()?;
-    let t = hipspine::table10::reproduce(&StsSettings::default(), &Implant::default(), grid).map_err(|e| e.to_string())?;
+    let t = hipspine::table10::reproduce(&settings, &implant, grid).map_err(|e| e.to_string())?;
     if as_json {
         return json(&t.rows);
     }

@@ -2,6 +2,7 @@
 
 mod args;
 mod cup;
+mod implant_args;
 mod scenario_args;
 mod fsu;
 mod bench;
@@ -43,27 +44,49 @@ COMMANDS
   optimize-cup       The recommended cup (Eq. 11), the two-angle optimum, the category.
                        --inclination-range LO,HI         default 40,45   --json
   lewinnek           Minimum AID over the Lewinnek zone (5–25° ant, 30–50° inc), impinging cups.
-                       --step D   grid step (default 1°)  --json
+                       --step D   grid step 0.2 … 5° (default 1°)  --json
   table10            The paper's Table 10 reproduced for its eight scenarios, with differences
-                     and the paper's findings checked.  --grid N  --json
+                     and the paper's findings checked.  --grid N  --sitting-knee D  --json
                      Options of simulate, convergence, aid, optimize-cup, lewinnek (the motion):
 SCENARIO_OPTIONS
+IMPLANT_OPTIONS
   help               This text.
 
 Angles are printed in degrees, moments in N·m.
 ";
 
 fn help() -> String {
-    HELP.replace("SCENARIO_OPTIONS\n", scenario_args::HELP)
+    HELP.replace("SCENARIO_OPTIONS\n", scenario_args::HELP).replace("IMPLANT_OPTIONS\n", implant_args::HELP)
+}
+
+/// Output piped into `head` must end quietly, as `cat` does, not panic on a closed pipe: Rust
+/// ignores SIGPIPE by default, so restore the default action (Linux and macOS: signal 13).
+#[cfg(unix)]
+fn die_quietly_on_closed_pipe() {
+    extern "C" {
+        fn signal(signum: i32, handler: usize) -> usize;
+    }
+    const SIGPIPE: i32 = 13;
+    const SIG_DFL: usize = 0;
+    // SAFETY: `signal` with SIG_DFL installs no Rust code as a handler.
+    unsafe {
+        signal(SIGPIPE, SIG_DFL);
+    }
 }
 
 fn main() {
+    #[cfg(unix)]
+    die_quietly_on_closed_pipe();
     let raw: Vec<String> = std::env::args().skip(1).collect();
     let Some(cmd) = raw.first().cloned() else {
         print!("{}", help());
         return;
     };
     let rest = &raw[1..];
+    if rest.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{}", help());
+        return;
+    }
     let result: Result<(), String> = match cmd.as_str() {
         "help" | "--help" | "-h" => {
             print!("{}", help());
