@@ -313,14 +313,18 @@ pub struct MotionInput {
     pub duration_s: f64,
     /// Collocation segments (the "grid" of the page's advanced settings).
     pub segments: f64,
-    /// Knee flexion when seated (deg), 60–120: the seat height (100: thigh horizontal with the
-    /// shank 10° forward; a higher seat is a smaller angle). Absent in older requests: 100.
-    #[serde(default = "default_sitting_knee_deg")]
+    /// Knee flexion when seated (deg), 60–120: the seat height (default 95°, the paper's Table 8;
+    /// a higher seat is a smaller angle). A request without it was written when the seat was
+    /// fixed at 100° and reads as [`LEGACY_SITTING_KNEE_DEG`], so it still means what it meant.
+    #[serde(default = "legacy_sitting_knee_deg")]
     pub sitting_knee_deg: f64,
 }
 
-fn default_sitting_knee_deg() -> f64 {
-    StsSettings::default().sitting_knee_deg
+/// The seat of requests written before the seat was an input (knee 100°, thigh horizontal).
+pub const LEGACY_SITTING_KNEE_DEG: f64 = 100.0;
+
+fn legacy_sitting_knee_deg() -> f64 {
+    LEGACY_SITTING_KNEE_DEG
 }
 
 /// Everything the page sends: one plan request.
@@ -340,7 +344,7 @@ impl Default for PlanRequest {
         PlanRequest {
             patient: PatientInput { height_cm: s.height_cm, mass_kg: s.mass_kg },
             spine: SpineInput { stiffness_factor: 1.0, fused: Vec::new() },
-            motion: MotionInput { duration_s: s.duration_s, segments: s.segments as f64, sitting_knee_deg: default_sitting_knee_deg() },
+            motion: MotionInput { duration_s: s.duration_s, segments: s.segments as f64, sitting_knee_deg: StsSettings::default().sitting_knee_deg },
             cup: CupRequest::default(),
         }
     }

@@ -105,25 +105,25 @@ fn the_seat_height_is_an_input_that_moves_the_recommendation() {
     let now = clock();
     let mut session = PlannerSession::new();
     let req = PlanRequest::default();
-    assert_eq!(req.motion.sitting_knee_deg, 100.0);
+    assert_eq!(req.motion.sitting_knee_deg, hipspine::sts::DEFAULT_SITTING_KNEE_DEG);
     let first = session.plan(&req, &now).unwrap();
     // a higher chair (knee 90°): a new motion, not the reused one, with less hip flexion and
-    // less anteversion (measured: peak 92.7° vs 104.6°, optimum 25.2° vs 30.3°)
+    // less anteversion (measured: peak 92.7° vs 98.8°, optimum 25.2° vs 27.8°)
     let mut higher = req.clone();
     higher.motion.sitting_knee_deg = 90.0;
     let h = session.plan(&higher, &now).unwrap();
     assert!(h.simulation.converged && !h.simulation.reused_motion);
-    assert!(h.simulation.peak_hip_flexion_deg < first.simulation.peak_hip_flexion_deg - 5.0);
-    assert!(h.cup.recommended.anteversion_deg < first.cup.recommended.anteversion_deg - 2.0);
+    assert!(h.simulation.peak_hip_flexion_deg < first.simulation.peak_hip_flexion_deg - 4.0);
+    assert!(h.cup.recommended.anteversion_deg < first.cup.recommended.anteversion_deg - 1.5);
     // out of range: named, with the range
     let mut bad = req.clone();
     bad.motion.sitting_knee_deg = 130.0;
     let e = session.plan(&bad, &now).map(|_| ()).unwrap_err();
     assert_eq!(e.field, "sitting_knee_deg");
     assert!(e.message.contains("60") && e.message.contains("120"), "{}", e.message);
-    // a request written before the seat existed still reads, with the default seat
+    // a request written before the seat existed still reads, with the seat it was made with
     let mut v = serde_json::to_value(&req).unwrap();
     v["motion"].as_object_mut().unwrap().remove("sitting_knee_deg");
     let old: PlanRequest = serde_json::from_value(v).unwrap();
-    assert_eq!(old.motion.sitting_knee_deg, 100.0);
+    assert_eq!(old.motion.sitting_knee_deg, hipspine::planner::LEGACY_SITTING_KNEE_DEG);
 }

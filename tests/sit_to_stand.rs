@@ -34,8 +34,8 @@ fn normal_scenario_converges_from_sitting_to_standing() {
     let r = &normal().result;
     assert_eq!(r.status, "converged");
     let n = r.time_s.len();
-    // boundary postures: knee 100° → 0°, hip flexion sitting 71.7° → 0°, at rest at both ends
-    assert!((r.joint_angles_deg["knee"][0] - 100.0).abs() < 1e-6);
+    // boundary postures: knee 95° → 0°, hip flexion sitting → 0°, at rest at both ends
+    assert!((r.joint_angles_deg["knee"][0] - DEFAULT_SITTING_KNEE_DEG).abs() < 1e-6);
     assert!(r.joint_angles_deg["knee"][n - 1].abs() < 1e-6);
     assert!((r.pelvic_tilt_deg[0] - 31.8).abs() < 1e-6 && (r.pelvic_tilt_deg[n - 1] - 13.5).abs() < 1e-6);
     for name in JOINT_NAMES {
@@ -136,11 +136,34 @@ fn a_sitting_posture_out_of_range_names_the_settings() {
     assert!(e.message.contains("hip") && e.message.contains("sitting_knee_deg"), "{}", e.message);
 }
 
+/// The paper's Table 8 gives the range of motion of its validated sit-to-stand (subject 2, the
+/// anthropometry of the default patient): knee 95°, hip 98°. The seat sets the knee range; the
+/// hip range is the model's own answer. Its spinal rows (L5 35°, L3 12°, L1 8°, T6 6°) are
+/// marker-based and exceed the physiological range of one lumbar joint (White & Panjabi: at
+/// most 17°), so they are not joint angles of this model and are only printed.
+#[test]
+fn the_normal_motion_has_the_knee_and_hip_range_of_the_papers_table_8() {
+    let r = &normal().result;
+    let range = |name: &str| {
+        let v = &r.joint_angles_deg[name];
+        v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+    };
+    for name in JOINT_NAMES {
+        eprintln!("range of motion {name}: {:.1}°", range(name));
+    }
+    assert!((range("knee") - 95.0).abs() < 1.0, "knee {:.1}°", range("knee"));
+    assert!((range("hip") - 98.0).abs() < 3.0, "hip {:.1}° against Table 8's 98°", range("hip"));
+    // and the hip's range is its peak flexion: it stands at 0°
+    assert!((range("hip") - r.peak_hip_flexion_deg).abs() < 1e-9);
+}
+
 #[test]
 fn a_stalled_cold_solve_recovers_by_grid_continuation() {
-    // fusion-L4-L3-L2 on 25 segments stalls in the line search from the smooth guess (measured:
-    // no progress after iteration 27); the neighbouring 30-segment grid converges and warm-starts it.
-    let sol = solve("fusion-L4-L3-L2");
+    // fusion-L4-L3-L2 on 25 segments from the 100° seat stalls in the line search from the smooth
+    // guess (measured: no progress after iteration 27); the neighbouring 30-segment grid converges
+    // and warm-starts it. (From the default 95° seat it converges cold, in 72 iterations.)
+    let seat = StsSettings::with_sitting_knee(100.0).unwrap();
+    let sol = SitToStand::new().solve(&Scenario::named("fusion-L4-L3-L2").unwrap(), &seat).unwrap();
     assert_eq!(sol.result.status, "converged");
     assert_eq!(sol.ocp.segments, 25);
     let a = &sol.attempts;
@@ -155,7 +178,7 @@ fn a_stalled_cold_solve_recovers_by_grid_continuation() {
     // failed) leaves the 1e-4 solution
     assert_eq!(sol.result.iterations, a.iter().map(|x| x.iterations).sum::<usize>());
     let polished = a.last().map(|x| x.kind == "polish" && x.status == "converged").unwrap_or(false);
-    let expected = if polished { StsSettings::default().tolerance } else { StsSettings::default().cold_tolerance };
+    let expected = if polished { seat.tolerance } else { seat.cold_tolerance };
     assert_eq!(sol.result.nlp_tolerance, Some(expected));
 }
 

@@ -60,13 +60,30 @@ fn a_sacral_fusion_needs_more_anteversion_than_the_normal_spine() {
 }
 
 #[test]
+#[ignore = "not on the default 25-segment mesh: the stiff spine's worst Lewinnek cup (30°/5°) keeps 0.3° (docs/results.md); see the resolved-mesh test"]
 fn some_lewinnek_orientations_impinge_for_the_stiff_spine() {
     assert!(finding("some orientations inside the Lewinnek zone").holds);
     assert!(table().lewinnek_impinging_stiff > 0);
 }
 
+/// The same finding on 50 segments, where the peak hip flexion is resolved to about 0.5° (25
+/// segments leave it 2.5–3° low, docs/sit-to-stand.md): measured 1, 3, 3, 6 impinging cups on 30,
+/// 40, 50, 60 segments, the worst at 30°/5° near seat-off.
 #[test]
-#[ignore = "does not emerge: normal optimum 30.7° (paper 23°) — peak hip flexion 105.5° with a 15° stem (docs/results.md)"]
+fn some_lewinnek_orientations_impinge_for_the_stiff_spine_on_a_resolved_mesh() {
+    let mut stiff = hipspine::sts::Scenario::named("stiff").unwrap();
+    stiff.segments = 50;
+    let solution = hipspine::sts::SitToStand::new().solve(&stiff, &StsSettings::default()).unwrap();
+    assert_eq!(solution.result.status, "converged");
+    let motion = solution.result.hip_motion().unwrap();
+    let scan = hipspine::implant::scan_orientations(&Implant::default(), &motion, &Default::default()).unwrap();
+    assert!(!scan.impinging.is_empty(), "worst Lewinnek cup keeps {:.2}°", scan.worst.critical.aid_rad.to_degrees());
+    let worst = &scan.worst.cup;
+    assert!((worst.inclination_deg() - 30.0).abs() < 0.5 && (worst.anteversion_deg() - 5.0).abs() < 0.5);
+}
+
+#[test]
+#[ignore = "does not emerge: normal optimum 27.8° (paper 23°) with the peak hip flexion of the paper's Table 8 (98.8° against 98°) and a 15° stem (docs/results.md)"]
 fn the_normal_optimum_lies_within_23_plus_minus_3() {
     assert!(finding("the normal spine's optimum").holds);
 }

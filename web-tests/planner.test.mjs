@@ -130,6 +130,8 @@ test('the map click sets the manual cup; keyboard moves the slider; the URL frag
     assert.equal(await s.page.inputValue('#stiffness_factor'), '1.5');
     assert.equal(await s.page.isChecked('input[name=fused][value="S1-L5"]'), true);
     assert.equal(v.cup.manual.anteversion_deg, 20);
+    // the link has no seat: it was made when the knee was fixed at 100°, and reopens so
+    assert.equal(await s.page.inputValue('#sitting_knee_deg'), '100');
 
     let r = await responses(s.page);
     const box = await s.page.locator('#plot-map').boundingBox();

@@ -59,6 +59,8 @@ function readFragment() {
   for (const id of [...FIELDS_NUMBER, 'stiffness_factor']) {
     if (p.has(id)) $(id).value = p.get(id); // validated in Rust; a bad value shows its error
   }
+  // A link made before the seat was an input was computed with the knee at 100°.
+  if (!p.has('sitting_knee_deg')) $('sitting_knee_deg').value = '100';
   if (p.has('fused')) {
     const want = p.get('fused').split(',').filter(Boolean);
     const known = [...document.querySelectorAll('input[name=fused]')].map((c) => c.value);

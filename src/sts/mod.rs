@@ -21,7 +21,7 @@ pub mod scenario;
 use std::collections::BTreeMap;
 
 pub use problem::StsFunctions;
-pub use scenario::{Scenario, StsSettings, DEFAULT_JOINT_STRENGTH_NM, SCENARIO_NAMES, SEGMENTS_RANGE};
+pub use scenario::{Scenario, StsSettings, DEFAULT_JOINT_STRENGTH_NM, DEFAULT_SITTING_KNEE_DEG, SCENARIO_NAMES, SEGMENTS_RANGE};
 
 use crate::collocation::{
     Bounds, BoxBounds, CollocationOptions, CollocationSolver, Guess, HessianMode, Interval, Method, OcpProblem,

@@ -179,6 +179,14 @@ pub const DEFAULT_JOINT_STRENGTH_NM: [f64; N_JOINTS] = {
     [300.0, 400.0, 400.0, t, t, t, t, t, t, t]
 };
 
+/// Knee flexion when seated (deg): 95°, the knee's range of motion in the paper's sit-to-stand
+/// (its Table 8: predicted and motion-captured for subject 2, standing at a straight knee), on the
+/// stool of "about 90° knee flexion" of its experiment (§2.2). With it the model's peak hip flexion
+/// for the normal spine is 98.8° on 25 segments, against Table 8's hip range of 98°
+/// (`tests/sit_to_stand.rs`, docs/results.md). The knee was 100° (thigh horizontal, no source)
+/// before this was compared; the seat is an input of the page and the CLI.
+pub const DEFAULT_SITTING_KNEE_DEG: f64 = 95.0;
+
 impl Default for StsSettings {
     /// - strengths [`DEFAULT_JOINT_STRENGTH_NM`];
     /// - jerk weights 1e-5 s⁶ at every joint: a smoothing term, about a third of the optimal
@@ -187,7 +195,8 @@ impl Default for StsSettings {
     /// - seat-off at 40 % of the motion (brief: 35–45 % in STS studies; middle value);
     /// - sitting: shank inclined 10° forward (ankle dorsiflexion 10°, the middle of the three foot
     ///   placements 0°, 10°, 20° of the STS experiment of PMC4122698, J Neurophysiol 2014),
-    ///   knee 100°, so the thigh is horizontal and the knee near the 90° of the brief; pelvic tilt
+    ///   knee [`DEFAULT_SITTING_KNEE_DEG`] (95°, the knee range of the paper's validated motion,
+    ///   its Table 8; its stool gave "about 90°" of knee flexion); pelvic tilt
     ///   13.5° + 18.3° = 31.8°, the standing tilt of the model plus the mean standing-to-sitting
     ///   change of PT of Endo et al. 2012 (J Orthop Sci 17:682, 50 healthy adults: ΔPT +18.3°,
     ///   ΔSS −18.7°, ΔLL −16.6°) for the normal spine; the thorax 1.7° more reclined than
@@ -207,7 +216,7 @@ impl Default for StsSettings {
             jerk_weight_s6: [1e-5; N_JOINTS],
             seat_off_fraction: 0.4,
             sitting_ankle_deg: 10.0,
-            sitting_knee_deg: 100.0,
+            sitting_knee_deg: DEFAULT_SITTING_KNEE_DEG,
             sitting_pelvic_tilt_deg: 13.5 + 18.3,
             sitting_thorax_recline_deg: 18.3 - 16.6,
             passive_sitting_spine: true,

@@ -11,8 +11,8 @@ pub const HELP: &str = "                       --scenario NAME  normal, stiff, f
                        --fused LIST     fused levels, e.g. S1-L5,L5-L4 (overrides; `none` for none)
                        --height-cm H    100 … 230 (default 176)   --mass-kg M   20 … 250 (default 61.62)
                        --duration-s T   0.8 … 4.0 (default 1.6)   --grid N      segments 8 … 200
-                       --sitting-knee D knee flexion when seated, 60 … 120° (default 100: thigh
-                                        horizontal; a higher seat is a smaller angle)
+                       --sitting-knee D knee flexion when seated, 60 … 120° (default 95: the
+                                        paper's Table 8; a higher seat is a smaller angle)
 ";
 
 /// The sit-to-stand settings with the command line's overrides (the seat).
