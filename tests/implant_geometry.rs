@@ -315,6 +315,32 @@ fn rough_check_optimum_near_26_deg_with_min_aid_near_29_deg() {
     assert!(r105.min_aid_rad < r.min_aid_rad && r115.min_aid_rad < r105.min_aid_rad);
 }
 
+/// An independent check of the implant geometry and the optimiser: Widmer & Zurfluh 2004 (J Orthop
+/// Res 22:815; quoted as "cup radiographic anteversion + 0.7 × stem anteversion = 37.3°" for cup
+/// inclination 40–45° by J Orthop Surg Res 2022, doi:10.1186/s13018-022-03112-6) found the cup that
+/// gives a target range of motion moves by 0.7° per degree of stem anteversion. Their criteria are
+/// a range of motion (flexion ≥ 130°, extension ≥ 40°, rotations), not a sit-to-stand, so only the
+/// trade between cup and stem is compared, on a 0–98° hip (the paper's Table 8): measured 0.79° of
+/// cup per degree of stem over stems 10–25°, and cup + 0.7 × stem = 37.5–38.9°.
+#[test]
+fn the_optimum_trades_cup_against_stem_anteversion_as_widmers_combined_version() {
+    let settings = OptimiserSettings::with_inclination_range_deg(40.0, 45.0);
+    let m = motion(60.0, 98.0, 0.0);
+    let cup = |stem_deg: f64| {
+        let imp = Implant { stem_anteversion_rad: stem_deg * DEG, ..Implant::default() };
+        optimise_cup(&imp, &m, &settings).unwrap().cup.anteversion_deg()
+    };
+    let stems = [10.0, 15.0, 20.0, 25.0];
+    let cups: Vec<f64> = stems.iter().map(|&s| cup(s)).collect();
+    for (s, c) in stems.iter().zip(&cups) {
+        eprintln!("stem {s:.0}°: cup {c:.2}°, cup + 0.7 × stem = {:.2}° (Widmer: 37.3°)", c + 0.7 * s);
+        assert!(close(c + 0.7 * s, 37.3, 2.5), "stem {s}: combined {}", c + 0.7 * s);
+    }
+    let slope = (cups[0] - cups[3]) / 15.0;
+    eprintln!("cup per degree of stem: {slope:.3}");
+    assert!((0.6..=0.95).contains(&slope), "{slope}");
+}
+
 // ---------------------------------------------------------------- optimiser
 
 #[test]

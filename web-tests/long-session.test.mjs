@@ -48,10 +48,13 @@ test('500 slider moves: responsive, and memory stops growing', { timeout: 900000
       `JS heap ${mem.map((m) => mb(m.heap)).join(' → ')} MB; worker wasm memory ${mem.map((m) => mb(m.wasm)).join(' → ')} MB`);
     assert.ok(Math.max(...rounds) < 1000, 'the main thread stopped answering');
     // wasm memory never shrinks: it records the high-water mark of the allocator, which can rise
-    // once more when a rarer path (a cold fallback next to the anchor) first runs. A leak grows
-    // with the moves: even 4 kB per move would add 1.2 MB over the last 300 moves.
+    // once more when a rarer path (a cold fallback next to the anchor) first runs (measured: one
+    // step of 1.75 MB in one round, then flat). A leak grows with the moves instead: memory grows
+    // in 64 kB pages, so even 1 kB per move would raise it in every round of 100 moves. So: at
+    // most one of the last three rounds may raise it, and by no more than 4 MB in all.
     const growth = mem[4].wasm - mem[1].wasm;
-    assert.ok(mem[4].wasm > 0 && growth <= 1 << 20, `the solver's wasm memory keeps growing: ${mem.map((m) => m.wasm).join(' → ')}`);
+    const rises = [2, 3, 4].filter((r) => mem[r].wasm > mem[r - 1].wasm).length;
+    assert.ok(mem[4].wasm > 0 && rises <= 1 && growth <= 4 << 20, `the solver's wasm memory keeps growing: ${mem.map((m) => m.wasm).join(' → ')}`);
     assert.ok(mem[4].heap < mem[1].heap * 1.25 + 4e6, `the page's JS heap grows: ${mem.map((m) => m.heap).join(' → ')}`);
     const v = await s.page.evaluate(() => window.hipspinePage.view);
     assert.ok(v.simulation.pelvic_tilt_deg.every(Number.isFinite));
