@@ -29,7 +29,13 @@ pub struct ImplantInput {
 impl Default for ImplantInput {
     /// [`Implant::default`]: Table 9 and a stem anteversion of 15° (see docs/implant.md).
     fn default() -> Self {
-        let i = Implant::default();
+        ImplantInput::from_implant(&Implant::default())
+    }
+}
+
+impl ImplantInput {
+    /// The implant in the user's units (mm, degrees): what the CLI prints as its inputs.
+    pub fn from_implant(i: &Implant) -> Self {
         ImplantInput {
             head_diameter_mm: i.head_diameter_mm,
             neck_diameter_mm: i.neck_diameter_mm,
@@ -40,9 +46,7 @@ impl Default for ImplantInput {
             stem_anteversion_deg: i.stem_anteversion_rad.to_degrees(),
         }
     }
-}
 
-impl ImplantInput {
     /// The validated implant (errors name the field in degrees/mm as the user typed it).
     pub fn to_implant(&self) -> Result<Implant, InputError> {
         let implant = Implant {

@@ -319,9 +319,10 @@ fn rough_check_optimum_near_26_deg_with_min_aid_near_29_deg() {
 /// Res 22:815; quoted as "cup radiographic anteversion + 0.7 × stem anteversion = 37.3°" for cup
 /// inclination 40–45° by J Orthop Surg Res 2022, doi:10.1186/s13018-022-03112-6) found the cup that
 /// gives a target range of motion moves by 0.7° per degree of stem anteversion. Their criteria are
-/// a range of motion (flexion ≥ 130°, extension ≥ 40°, rotations), not a sit-to-stand, so only the
-/// trade between cup and stem is compared, on a 0–98° hip (the paper's Table 8): measured 0.79° of
-/// cup per degree of stem over stems 10–25°, and cup + 0.7 × stem = 37.5–38.9°.
+/// a range of motion (flexion ≥ 130°, extension ≥ 40°, rotations), not a sit-to-stand, so the
+/// trade between cup and stem is the comparison (0.6–0.95° of cup per degree of stem), and the
+/// level is checked only loosely (within 2.5° of 37.3°), on a 0–98° hip (the paper's Table 8):
+/// measured 0.79° per degree over stems 10–25°, and cup + 0.7 × stem = 37.5–38.9°.
 #[test]
 fn the_optimum_trades_cup_against_stem_anteversion_as_widmers_combined_version() {
     let settings = OptimiserSettings::with_inclination_range_deg(40.0, 45.0);
@@ -504,27 +505,36 @@ fn cli_cup_commands_take_every_implant_parameter() {
     let lib_min = aid_trajectory(&custom, &cup, &motion).unwrap().minimum.aid_rad.to_degrees();
     let default_min = aid_trajectory(&Implant::default(), &cup, &motion).unwrap().minimum.aid_rad.to_degrees();
     assert!((cli_min - lib_min).abs() < 1e-6, "CLI {cli_min} vs library {lib_min}");
+    // and the output names what it was computed with
+    assert_eq!(v["implant"]["stem_anteversion_deg"].as_f64(), Some(25.0));
+    assert_eq!(v["implant"]["neck_diameter_mm"].as_f64(), Some(10.0));
+    assert_eq!(v["implant"]["neck_shaft_angle_deg"].as_f64(), Some(130.0));
+    assert_eq!(v["sitting_knee_deg"].as_f64(), Some(hipspine::sts::DEFAULT_SITTING_KNEE_DEG));
     assert!((cli_min - default_min).abs() > 1.0, "the options changed nothing: {cli_min} vs {default_min}");
 }
 
 #[test]
 fn cli_implant_options_are_refused_by_name_and_range_before_any_solve() {
     for (args, want) in [
-        (vec!["aid", "--neck-mm", "30"], "`--neck-mm` must be greater than 0 and less than the head (28 mm)"),
+        (vec!["aid", "--neck-mm", "30"], "`--neck-mm` must be greater than 0 and less than the head (28 mm), got 30"),
+        (vec!["aid", "--head-mm", "32", "--neck-mm", "-1"], "`--neck-mm` must be greater than 0 and less than the head (32 mm), got -1"),
         (vec!["optimize-cup", "--stem-anteversion", "60"], "`--stem-anteversion` must be between -30 and 45°"),
         (vec!["lewinnek", "--cup-opening", "abc"], "`--cup-opening` must be a number between 140 and 200°"),
         (vec!["table10", "--head-mm", "50"], "`--head-mm` must be between 22 and 40 mm"),
         (vec!["table10", "--sitting-knee", "130"], "`--sitting-knee` must be between 60 and 120°"),
         (vec!["aid", "--stem-antversion", "20"], "unknown option `--stem-antversion`"),
     ] {
+        // on a 200-segment grid, whose solve takes 20 s or more: a check made after the solve
+        // would show in the time
+        let mut args = args.clone();
+        args.extend(["--grid", "200"]);
         let t = std::time::Instant::now();
         let out = hipspine(&args);
         assert!(!out.status.success(), "{args:?} must fail");
         let e = String::from_utf8(out.stderr).unwrap();
         assert!(e.contains(want), "{args:?}: {e}");
         assert!(out.stdout.is_empty());
-        // refused before the sit-to-stand is solved (a solve takes 0.2 s or more)
-        assert!(t.elapsed().as_secs_f64() < 5.0);
+        assert!(t.elapsed().as_secs_f64() < 5.0, "{args:?} was refused only after the solve");
     }
 }
 
@@ -534,6 +544,10 @@ fn cli_help_after_a_command_prints_the_help() {
     assert!(out.status.success());
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("--stem-anteversion") && s.contains("--sitting-knee"), "{s}");
+    // an unknown command is still reported as such
+    let out = hipspine(&["optimise-cup", "--help"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8(out.stderr).unwrap().contains("unknown command `optimise-cup`"));
 }
 
 /// `hipspine lewinnek | head -3` must end quietly when `head` closes the pipe, not panic.

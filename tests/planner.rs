@@ -126,4 +126,5 @@ fn the_seat_height_is_an_input_that_moves_the_recommendation() {
     v["motion"].as_object_mut().unwrap().remove("sitting_knee_deg");
     let old: PlanRequest = serde_json::from_value(v).unwrap();
     assert_eq!(old.motion.sitting_knee_deg, hipspine::planner::LEGACY_SITTING_KNEE_DEG);
+    assert_eq!(hipspine::planner::LEGACY_SITTING_KNEE_DEG, 100.0, "the seat before it was an input");
 }

@@ -180,10 +180,11 @@ pub const DEFAULT_JOINT_STRENGTH_NM: [f64; N_JOINTS] = {
 };
 
 /// Knee flexion when seated (deg): 95°, the knee's range of motion in the paper's sit-to-stand
-/// (its Table 8: predicted and motion-captured for subject 2, standing at a straight knee), on the
-/// stool of "about 90° knee flexion" of its experiment (§2.2). With it the model's peak hip flexion
-/// for the normal spine is 98.8° on 25 segments, against Table 8's hip range of 98°
-/// (`tests/sit_to_stand.rs`, docs/results.md). The knee was 100° (thigh horizontal, no source)
+/// (its Table 8, subject 2, the table of its prediction against motion capture), taking the
+/// standing knee as straight, as our standing posture does (an assumption: the paper gives no
+/// standing knee angle); its stool gave "about 90° knee flexion" (§2.3.2), and the SPEC asks for
+/// ≈ 90°. With it the model's peak hip flexion for the normal spine is 98.8° on 25 segments
+/// (101.8° on 60), against Table 8's hip range of 98° (`tests/sit_to_stand.rs`, docs/results.md). The knee was 100° (thigh horizontal, no source)
 /// before this was compared; the seat is an input of the page and the CLI.
 pub const DEFAULT_SITTING_KNEE_DEG: f64 = 95.0;
 

@@ -1,14 +1,15 @@
 //! `aid`, `optimize-cup`, `lewinnek`, `table10`: the impingement analysis of a predicted motion.
 
 use crate::args::{parse_number, Args};
-use crate::implant_args::implant_from_args;
+use crate::implant_args::{implant_from_args, implant_json, inputs_line};
 use crate::scenario_args::{scenario_from_args, settings_from_args};
 use hipspine::implant::{aid_trajectory, classify_patient, optimise_cup, scan_orientations, CupOrientation, OptimiserSettings, OrientationGrid};
 use hipspine::sts::{SitToStand, StsResult};
 
 /// Reads the motion options, then refuses any option left unread (before the solve, so a typo
 /// costs no time), then solves.
-fn simulate(args: &Args) -> Result<StsResult, String> {
+/// Returns the result and the seat (knee flexion seated, deg) it was solved from.
+fn simulate(args: &Args) -> Result<(StsResult, f64), String> {
     let scenario = scenario_from_args(args)?;
     let settings = settings_from_args(args)?;
     args.finish()?;
@@ -17,7 +18,7 @@ fn simulate(args: &Args) -> Result<StsResult, String> {
     if solution.result.status != "converged" {
         eprintln!("warning: the sit-to-stand solve ended `{}`; the numbers below come from its last iterate", solution.result.status);
     }
-    Ok(solution.result)
+    Ok((solution.result, settings.sitting_knee_deg))
 }
 
 fn json(v: &impl serde::Serialize) -> Result<(), String> {
@@ -28,17 +29,18 @@ fn json(v: &impl serde::Serialize) -> Result<(), String> {
 /// `hipspine aid`: θ_AID over the motion for one orientation.
 pub fn run_aid(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json"])?;
-    let inc = args.number("inclination", 42.0, 0.0, 90.0, "deg")?;
-    let ant = args.number("anteversion", 23.0, -45.0, 70.0, "deg")?;
+    let inc = args.number("inclination", 42.0, 0.0, 90.0, "°")?;
+    let ant = args.number("anteversion", 23.0, -45.0, 70.0, "°")?;
     let as_json = args.flag("json");
     let implant = implant_from_args(&args)?;
-    let r = simulate(&args)?;
+    let (r, knee) = simulate(&args)?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
     let t = aid_trajectory(&implant, &CupOrientation::from_degrees(inc, ant), &motion).map_err(|e| e.to_string())?;
     let aid_deg: Vec<f64> = t.aid_rad.iter().map(|a| a.to_degrees()).collect();
     if as_json {
         return json(&serde_json::json!({
             "scenario": r.scenario.name, "status": r.status,
+            "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "inclination_deg": inc, "anteversion_deg": ant,
             "percent_motion": r.percent_motion, "aid_deg": aid_deg,
             "min_aid_deg": t.minimum.aid_rad.to_degrees(), "critical_percent": t.minimum.percent_of_motion,
@@ -46,6 +48,7 @@ pub fn run_aid(raw: &[String]) -> Result<(), String> {
         }));
     }
     println!("θ_AID over the sit-to-stand, scenario {} ({}), cup {inc}°/{ant}° (radiographic)", r.scenario.name, r.status);
+    println!("{}", inputs_line(&implant, knee));
     println!("{:>8} {:>12} {:>10}", "% motion", "hip flex (°)", "AID (°)");
     for (i, a) in aid_deg.iter().enumerate() {
         println!("{:>8.1} {:>12.1} {:>10.2}", r.percent_motion[i], r.hip_flexion_deg[i], a);
@@ -69,14 +72,14 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
             let Some((a, b)) = s.split_once(',') else {
                 return Err(format!("`--inclination-range` must be two numbers `LO,HI` in degrees, got `{s}`"));
             };
-            let lo = parse_number("inclination-range", a, 0.0, 90.0, "deg")?;
-            let hi = parse_number("inclination-range", b, lo, 90.0, "deg")?;
+            let lo = parse_number("inclination-range", a, 0.0, 90.0, "°")?;
+            let hi = parse_number("inclination-range", b, lo, 90.0, "°")?;
             (lo, hi)
         }
     };
     let as_json = args.flag("json");
     let implant = implant_from_args(&args)?;
-    let r = simulate(&args)?;
+    let (r, knee) = simulate(&args)?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
     let rec = optimise_cup(&implant, &motion, &OptimiserSettings::with_inclination_range_deg(lo, hi)).map_err(|e| e.to_string())?;
     let two = optimise_cup(&implant, &motion, &OptimiserSettings::two_angle_clinical_box()).map_err(|e| e.to_string())?;
@@ -84,6 +87,7 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     if as_json {
         return json(&serde_json::json!({
             "scenario": r.scenario.name, "status": r.status,
+            "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "inclination_range_deg": [lo, hi],
             "recommended_inclination_deg": rec.cup.inclination_deg(),
             "recommended_anteversion_deg": rec.cup.anteversion_deg(),
@@ -99,6 +103,7 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
         }));
     }
     println!("Scenario {} ({}), patient category {}", r.scenario.name, r.status, category.label_with_sacrum());
+    println!("{}", inputs_line(&implant, knee));
     println!(
         "Recommended cup (Eq. 11, inclination {lo}–{hi}°): inclination {:.1}°, anteversion {:.1}°",
         rec.cup.inclination_deg(),
@@ -124,10 +129,10 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
 /// `hipspine lewinnek`: the minimum AID over the Lewinnek zone and the impinging orientations.
 pub fn run_lewinnek(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json"])?;
-    let step = args.number("step", 1.0, 0.2, 5.0, "deg")?; // 0.2°: 101 × 101 cups, within the scan's limit
+    let step = args.number("step", 1.0, 0.2, 5.0, "°")?; // 0.2°: 101 × 101 cups, within the scan's limit
     let as_json = args.flag("json");
     let implant = implant_from_args(&args)?;
-    let r = simulate(&args)?;
+    let (r, knee) = simulate(&args)?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
     let scan = scan_orientations(&implant, &motion, &OrientationGrid::lewinnek(step.to_radians())).map_err(|e| e.to_string())?;
     let incs: Vec<f64> = scan.inclination_rad.iter().map(|v| v.to_degrees()).collect();
@@ -137,6 +142,7 @@ pub fn run_lewinnek(raw: &[String]) -> Result<(), String> {
     if as_json {
         return json(&serde_json::json!({
             "scenario": r.scenario.name, "status": r.status,
+            "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "inclination_deg": incs, "anteversion_deg": ants, "min_aid_deg": grid,
             "impinging": impinging,
             "worst": {"inclination_deg": scan.worst.cup.inclination_deg(), "anteversion_deg": scan.worst.cup.anteversion_deg(),
@@ -144,6 +150,7 @@ pub fn run_lewinnek(raw: &[String]) -> Result<(), String> {
         }));
     }
     println!("Minimum AID over the motion (°) inside the Lewinnek zone, scenario {} ({})", r.scenario.name, r.status);
+    println!("{}", inputs_line(&implant, knee));
     print!("{:>10}", "inc \\ ant");
     for a in &ants {
         print!("{a:>6.0}");
@@ -184,6 +191,7 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
         return json(&t.rows);
     }
     println!("Table 10: optimal cup anteversion (Eq. 11, inclination 40–45°) and minimum AID, ours beside the paper's (°)");
+    println!("{}", inputs_line(&implant, settings.sitting_knee_deg));
     println!(
         "{:<22} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>8} {:>7} {:>6} | {:<14} {}",
         "scenario", "ant", "paper", "diff", "AID", "paper", "diff", "clin AID", "paper", "lit", "category", "status"

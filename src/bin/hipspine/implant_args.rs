@@ -6,6 +6,7 @@ use hipspine::implant::geometry::{
     STEM_FLEXION_RANGE_DEG,
 };
 use hipspine::implant::Implant;
+use hipspine::planner::ImplantInput;
 
 pub const HELP: &str = "                     Implant options of aid, optimize-cup, lewinnek, table10 (default Table 9):
                        --head-mm D 22 … 40 (28)   --neck-mm D < head (12)   --cup-opening D 140 … 200° (180)
@@ -16,11 +17,22 @@ pub const HELP: &str = "                     Implant options of aid, optimize-cu
 /// The implant with the command line's overrides; every error names the flag and its range.
 pub fn implant_from_args(args: &Args) -> Result<Implant, String> {
     let d = Implant::default();
+    // An option not given keeps the default's exact value (no degree round trip).
     let deg = |name: &str, default_rad: f64, range: (f64, f64)| -> Result<f64, String> {
-        Ok(args.number(name, default_rad.to_degrees(), range.0, range.1, "°")?.to_radians())
+        match args.string(name) {
+            None => Ok(default_rad),
+            Some(_) => Ok(args.number(name, 0.0, range.0, range.1, "°")?.to_radians()),
+        }
     };
     let head = args.number("head-mm", d.head_diameter_mm, HEAD_DIAMETER_RANGE_MM.0, HEAD_DIAMETER_RANGE_MM.1, "mm")?;
-    let neck = args.number("neck-mm", d.neck_diameter_mm, 0.0, HEAD_DIAMETER_RANGE_MM.1, "mm")?;
+    let neck_error = |given: &str| format!("`--neck-mm` must be greater than 0 and less than the head ({head} mm), got {given}");
+    let neck = match args.string("neck-mm") {
+        None => d.neck_diameter_mm,
+        Some(s) => match s.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 && v < head => v,
+            _ => return Err(neck_error(&s)),
+        },
+    };
     let implant = Implant {
         head_diameter_mm: head,
         neck_diameter_mm: neck,
@@ -30,10 +42,37 @@ pub fn implant_from_args(args: &Args) -> Result<Implant, String> {
         stem_adduction_rad: deg("stem-adduction", d.stem_adduction_rad, STEM_ADDUCTION_RANGE_DEG)?,
         stem_anteversion_rad: deg("stem-anteversion", d.stem_anteversion_rad, STEM_ANTEVERSION_RANGE_DEG)?,
     };
-    // The ranges above are the implant's own; what is left is the neck against the head.
-    implant.validate().map_err(|e| match e.field.as_str() {
-        "neck_diameter_mm" => format!("`--neck-mm` must be greater than 0 and less than the head ({head} mm), got {neck}"),
-        _ => e.to_string(),
-    })?;
+    // Every range above is the implant's own, so this only confirms them.
+    implant.validate().map_err(|e| e.to_string())?;
     Ok(implant)
+}
+
+/// The implant as the user gave it (mm, degrees), for the JSON of every cup command.
+pub fn implant_json(implant: &Implant) -> serde_json::Value {
+    let mut v = serde_json::to_value(ImplantInput::from_implant(implant)).expect("plain numbers serialise");
+    for x in v.as_object_mut().expect("an object").values_mut() {
+        *x = serde_json::json!(round(x.as_f64().expect("a number")));
+    }
+    v
+}
+
+/// One line naming the implant and the seat, printed above every cup command's text output.
+pub fn inputs_line(implant: &Implant, sitting_knee_deg: f64) -> String {
+    let i = ImplantInput::from_implant(implant);
+    format!(
+        "Inputs: seat knee {sitting_knee_deg}°; implant head {} mm, neck {} mm, cup opening {}°, neck–shaft {}°, stem flexion {}°, adduction {}°, anteversion {}°{}",
+        i.head_diameter_mm,
+        i.neck_diameter_mm,
+        round(i.cup_opening_deg),
+        round(i.neck_shaft_angle_deg),
+        round(i.stem_flexion_deg),
+        round(i.stem_adduction_deg),
+        round(i.stem_anteversion_deg),
+        if *implant == Implant::default() { " (Table 9, stem 15°)" } else { "" }
+    )
+}
+
+/// Degrees back from radians, shown as typed (130 not 130.00000000000003).
+fn round(v: f64) -> f64 {
+    (v * 1e9).round() / 1e9
 }

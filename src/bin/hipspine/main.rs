@@ -55,6 +55,9 @@ IMPLANT_OPTIONS
 Angles are printed in degrees, moments in N·m.
 ";
 
+const COMMANDS: [&str; 10] =
+    ["fsu", "aid", "optimize-cup", "lewinnek", "table10", "model", "inverse-dynamics", "simulate", "convergence", "bench"];
+
 fn help() -> String {
     HELP.replace("SCENARIO_OPTIONS\n", scenario_args::HELP).replace("IMPLANT_OPTIONS\n", implant_args::HELP)
 }
@@ -83,7 +86,7 @@ fn main() {
         return;
     };
     let rest = &raw[1..];
-    if rest.iter().any(|a| a == "--help" || a == "-h") {
+    if COMMANDS.contains(&cmd.as_str()) && rest.iter().any(|a| a == "--help" || a == "-h") {
         print!("{}", help());
         return;
     }
