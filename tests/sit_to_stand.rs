@@ -406,3 +406,90 @@ fn the_polished_cold_solve_agrees_with_a_tighter_tolerance() {
     assert!(d < 0.2, "{d}");
     assert!((tight.result.objective / p.result.objective - 1.0).abs() < 1e-3);
 }
+
+// ---------------------------------------------------------------- Eq. (12): against a measured motion
+
+use hipspine::sts::compare::{compare, eq12, parse_measured_csv, rms, MeasuredMotion};
+
+#[test]
+fn eq12_as_printed_is_the_mean_absolute_difference() {
+    // |1−1| + |2−3| + |3−1| = 0 + 1 + 2 → Eq. (12) = 3/3 = 1; RMS = √((0 + 1 + 4)/3) = √(5/3)
+    assert!((eq12(&[1.0, 2.0, 3.0], &[1.0, 3.0, 1.0]).unwrap() - 1.0).abs() < 1e-15);
+    assert!((rms(&[1.0, 2.0, 3.0], &[1.0, 3.0, 1.0]).unwrap() - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
+    assert_eq!(eq12(&[], &[]).unwrap_err().field, "samples");
+    assert_eq!(eq12(&[1.0], &[1.0, 2.0]).unwrap_err().field, "samples");
+    assert_eq!(rms(&[f64::NAN], &[1.0]).unwrap_err().field, "samples");
+}
+
+#[test]
+fn a_measured_motion_is_compared_at_the_grid_points_of_the_prediction() {
+    let r = &normal().result;
+    let grid = r.percent_motion.clone();
+    // the prediction itself, and the hip shifted by 2°, on the prediction's own grid
+    let hip_plus_2: Vec<f64> = r.hip_flexion_deg.iter().map(|v| v + 2.0).collect();
+    let same = MeasuredMotion {
+        percent_motion: grid.clone(),
+        curves: vec![("knee".into(), r.joint_angles_deg["knee"].clone()), ("hip".into(), hip_plus_2)],
+    };
+    let c = compare(r, &same).unwrap();
+    assert!(c[0].eq12_deg < 1e-12 && c[0].rms_deg < 1e-12, "{:?}", c[0]);
+    assert!((c[1].eq12_deg - 2.0).abs() < 1e-9 && (c[1].rms_deg - 2.0).abs() < 1e-9, "{:?}", c[1]);
+    assert!((c[1].predicted_range_deg - c[1].measured_range_deg).abs() < 1e-9);
+    // a measured curve on its own, coarser grid is interpolated onto the prediction's: a straight
+    // line from 90° at 0 % to 0° at 100 %, given at 0, 50 and 100 %
+    let line = MeasuredMotion { percent_motion: vec![0.0, 50.0, 100.0], curves: vec![("hip".into(), vec![90.0, 45.0, 0.0])] };
+    let c = compare(r, &line).unwrap();
+    let expected: Vec<f64> = grid.iter().map(|p| 90.0 * (1.0 - p / 100.0)).collect();
+    let by_hand = r.hip_flexion_deg.iter().zip(&expected).map(|(a, b)| (a - b).abs()).sum::<f64>() / grid.len() as f64;
+    assert!((c[0].eq12_deg - by_hand).abs() < 1e-9, "{} vs {by_hand}", c[0].eq12_deg);
+    assert!((c[0].measured_range_deg - 90.0).abs() < 1e-12);
+    assert!(c[0].max_abs_deg >= c[0].rms_deg && c[0].rms_deg >= c[0].eq12_deg);
+}
+
+#[test]
+fn a_measured_csv_is_read_or_refused_by_line_column_and_name() {
+    let m = parse_measured_csv("# mocap, subject 2\npercent, knee, hip\n0, 95, 66\n\n50, 90, 100\n100, 0, 0\n").unwrap();
+    assert_eq!(m.percent_motion, vec![0.0, 50.0, 100.0]);
+    assert_eq!(m.curves[1], ("hip".to_string(), vec![66.0, 100.0, 0.0]));
+    for (text, field, words) in [
+        ("", "csv", "is empty"),
+        ("time,knee\n0,1\n100,2\n", "csv", "line 1: the header must be `percent`"),
+        ("percent,knee\n0,95\n50,x\n100,0\n", "csv", "line 3, column 2 (`knee`): `x`"),
+        ("percent,knee\n0,95\n50\n100,0\n", "csv", "line 3: expected 2 columns, got 1"),
+        ("percent,knees\n0,95\n100,0\n", "knees", "unknown angle; expected one of ankle, knee"),
+        ("percent,knee,knee\n0,95,95\n100,0,0\n", "knee", "given twice"),
+        ("percent,knee\n0,95\n90,0\n", "percent_motion", "from 0 (sitting) to 100 (standing), got 0 to 90"),
+        ("percent,knee\n0,95\n60,40\n50,30\n100,0\n", "percent_motion", "must increase strictly: sample 3 (50) follows 60"),
+        ("percent,knee\n0,NaN\n100,0\n", "csv", "is not a finite number"),
+    ] {
+        let e = parse_measured_csv(text).unwrap_err();
+        assert_eq!(e.field, field, "{text:?}: {e}");
+        assert!(e.message.contains(words), "{text:?}: {e}");
+    }
+}
+
+#[test]
+fn cli_compare_reports_eq12_per_angle() {
+    let r = &normal().result;
+    let mut text = String::from("percent,hip,pelvic_tilt\n");
+    for i in 0..r.percent_motion.len() {
+        text += &format!("{},{},{}\n", r.percent_motion[i], r.hip_flexion_deg[i] - 1.5, r.pelvic_tilt_deg[i]);
+    }
+    let path = std::env::temp_dir().join(format!("hipspine_measured_{}.csv", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine"))
+        .args(["compare", "--measured", path.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let c = v["comparisons"].as_array().unwrap();
+    assert_eq!(c[0]["name"], "hip");
+    assert!((c[0]["eq12_deg"].as_f64().unwrap() - 1.5).abs() < 1e-6, "{}", c[0]);
+    assert!(c[1]["eq12_deg"].as_f64().unwrap() < 1e-6);
+    assert_eq!(v["grid_points"].as_u64(), Some(r.percent_motion.len() as u64));
+    // a missing file or flag is named
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(["compare"]).output().unwrap();
+    assert!(String::from_utf8(out.stderr).unwrap().contains("`--measured` is required"));
+    std::fs::remove_file(&path).ok();
+}

@@ -15,6 +15,7 @@
 //! Solved by direct collocation ([`crate::collocation`], trapezoidal by default, Hermite–Simpson
 //! selectable) with the Gauss–Newton Hessian; cold solves at 1e-4 polished to 5e-5. See `docs/sit-to-stand.md` for every modelling choice and source.
 
+pub mod compare;
 pub mod problem;
 pub mod scenario;
 

@@ -35,6 +35,12 @@ COMMANDS
                        --json | --csv  the whole result (time series) instead of the summary
   convergence        Mesh convergence of the sit-to-stand: peak hip flexion, pelvic-tilt range
                      and objective for 10 … 60 segments. Options as for `simulate`, or --json.
+  compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
+                     the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
+                       --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of
+                                       `hipspine model`, pelvic_tilt, lumbar_lordosis), then rows;
+                                       % motion from 0 (sitting) to 100 (standing), angles in °
+                       --json
   bench              Timings (median ms): inverse dynamics and its Jacobian, the NLP solver,
                      the sit-to-stand cold and warm, the cup analysis, Table 10.
                        --json  --detail (module reports)  --no-table10
@@ -55,8 +61,9 @@ IMPLANT_OPTIONS
 Angles are printed in degrees, moments in N·m.
 ";
 
-const COMMANDS: [&str; 10] =
-    ["fsu", "aid", "optimize-cup", "lewinnek", "table10", "model", "inverse-dynamics", "simulate", "convergence", "bench"];
+const COMMANDS: [&str; 11] = [
+    "fsu", "aid", "optimize-cup", "lewinnek", "table10", "model", "inverse-dynamics", "simulate", "convergence", "compare", "bench",
+];
 
 fn help() -> String {
     HELP.replace("SCENARIO_OPTIONS\n", scenario_args::HELP).replace("IMPLANT_OPTIONS\n", implant_args::HELP)
@@ -104,6 +111,7 @@ fn main() {
         "inverse-dynamics" => model::run_inverse_dynamics(rest),
         "simulate" => simulate::run_simulate(rest),
         "convergence" => simulate::run_convergence(rest),
+        "compare" => simulate::run_compare(rest),
         "bench" => bench::run(rest),
         other => Err(format!("unknown command `{other}`; run `hipspine --help` for the list")),
     };

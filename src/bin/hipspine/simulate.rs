@@ -4,6 +4,7 @@
 use crate::args::Args;
 use crate::scenario_args::{scenario_from_args, settings_from_args};
 use hipspine::model::JOINT_NAMES;
+use hipspine::sts::compare::{compare, parse_measured_csv};
 use hipspine::sts::{mesh_convergence, SitToStand, StsResult};
 use std::time::Instant;
 
@@ -154,5 +155,52 @@ pub fn run_convergence(raw: &[String]) -> Result<(), String> {
             );
         }
     }
+    Ok(())
+}
+
+/// `hipspine compare --measured FILE [scenario options] [--json]`: the prediction against a
+/// measured sit-to-stand, joint by joint (paper Eq. 12, Table 8).
+pub fn run_compare(raw: &[String]) -> Result<(), String> {
+    let args = Args::parse(raw, &["json"])?;
+    let Some(path) = args.string("measured") else {
+        return Err("`--measured` is required: a CSV with the header `percent,<angle>,…` (see `hipspine --help`)".into());
+    };
+    let scenario = scenario_from_args(&args)?;
+    let settings = settings_from_args(&args)?;
+    let as_json = args.flag("json");
+    args.finish()?;
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("`--measured`: cannot read `{path}`: {e}"))?;
+    let measured = parse_measured_csv(&text).map_err(|e| format!("`{path}`: {e}"))?;
+    let sol = SitToStand::new().solve(&scenario, &settings).map_err(|e| e.to_string())?;
+    let r = &sol.result;
+    if r.status != "converged" {
+        eprintln!("warning: the sit-to-stand solve ended `{}`; the comparison uses its last iterate", r.status);
+    }
+    let rows = compare(r, &measured).map_err(|e| format!("`{path}`: {e}"))?;
+    if as_json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "scenario": r.scenario.name, "status": r.status, "sitting_knee_deg": settings.sitting_knee_deg,
+                "grid_points": r.percent_motion.len(), "comparisons": rows,
+            }))
+            .map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    println!(
+        "Prediction `{}` ({}) against `{path}` at its {} grid points (measured curves interpolated in % motion)",
+        r.scenario.name,
+        r.status,
+        r.percent_motion.len()
+    );
+    println!("{:<16} {:>10} {:>10} {:>9} {:>9} {:>16}", "angle", "ROM pred", "ROM meas", "Eq. 12", "RMS", "largest |diff|");
+    for c in &rows {
+        println!(
+            "{:<16} {:>9.1}° {:>9.1}° {:>8.2}° {:>8.2}° {:>8.2}° at {:>3.0} %",
+            c.name, c.predicted_range_deg, c.measured_range_deg, c.eq12_deg, c.rms_deg, c.max_abs_deg, c.max_abs_percent
+        );
+    }
+    println!("Eq. 12 as printed in the paper, (1/n)·Σ√((q_pred − q_meas)²), is the mean absolute difference; RMS is the root mean square.");
     Ok(())
 }
