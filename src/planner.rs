@@ -11,6 +11,7 @@ use crate::implant::{
     aid_trajectory, optimise_cup, scan_orientations, AidTrajectory, CupOrientation, HipMotion, Implant, OptimiserSettings,
     OrientationGrid,
 };
+use crate::implant::geometry::STEM_ANTEVERSION_RANGE_DEG;
 
 /// The implant as the user enters it (Table 9, plus stem anteversion), in mm and degrees.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -34,16 +35,18 @@ impl Default for ImplantInput {
 }
 
 impl ImplantInput {
-    /// The implant in the user's units (mm, degrees): what the CLI prints as its inputs.
+    /// The implant in the user's units (mm, degrees), as typed: the degrees are rounded to 1e-9
+    /// so that 15° comes back as 15, not 14.999999999999998.
     pub fn from_implant(i: &Implant) -> Self {
+        let deg = |r: f64| (r.to_degrees() * 1e9).round() / 1e9;
         ImplantInput {
             head_diameter_mm: i.head_diameter_mm,
             neck_diameter_mm: i.neck_diameter_mm,
-            cup_opening_deg: i.cup_opening_rad.to_degrees(),
-            neck_shaft_angle_deg: i.neck_shaft_angle_rad.to_degrees(),
-            stem_flexion_deg: i.stem_flexion_rad.to_degrees(),
-            stem_adduction_deg: i.stem_adduction_rad.to_degrees(),
-            stem_anteversion_deg: i.stem_anteversion_rad.to_degrees(),
+            cup_opening_deg: deg(i.cup_opening_rad),
+            neck_shaft_angle_deg: deg(i.neck_shaft_angle_rad),
+            stem_flexion_deg: deg(i.stem_flexion_rad),
+            stem_adduction_deg: deg(i.stem_adduction_rad),
+            stem_anteversion_deg: deg(i.stem_anteversion_rad),
         }
     }
 
@@ -166,6 +169,18 @@ pub struct AidMap {
     pub min_aid_deg: Vec<f64>,
 }
 
+/// The recommendation with another stem anteversion: the femoral component is the input the
+/// answer depends on most after the motion (docs/implant.md, Widmer's combined version).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StemAlternative {
+    pub stem_anteversion_deg: f64,
+    pub recommended_anteversion_deg: f64,
+    pub min_aid_deg: f64,
+}
+
+/// How far either side of the entered stem anteversion the page shows the recommendation (°).
+pub const STEM_SENSITIVITY_STEP_DEG: f64 = 5.0;
+
 /// Everything the page and the CLI show about the cup for one motion.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CupAnalysis {
@@ -180,6 +195,9 @@ pub struct CupAnalysis {
     pub clinical: OrientationResult,
     pub lewinnek: LewinnekSummary,
     pub map: AidMap,
+    /// The recommendation with the stem anteversion [`STEM_SENSITIVITY_STEP_DEG`] lower and
+    /// higher than entered (each side only inside the accepted stem range).
+    pub stem_alternatives: Vec<StemAlternative>,
 }
 
 pub fn analyse_cup(request: &CupRequest, motion: &HipMotion) -> Result<CupAnalysis, InputError> {
@@ -221,6 +239,20 @@ pub fn analyse_cup(request: &CupRequest, motion: &HipMotion) -> Result<CupAnalys
         anteversion_deg: scan.anteversion_rad.iter().map(|r| r.to_degrees()).collect(),
         min_aid_deg,
     };
+    let mut stem_alternatives = Vec::new();
+    for step in [-STEM_SENSITIVITY_STEP_DEG, STEM_SENSITIVITY_STEP_DEG] {
+        let stem_deg = request.implant.stem_anteversion_deg + step;
+        if !(STEM_ANTEVERSION_RANGE_DEG.0..=STEM_ANTEVERSION_RANGE_DEG.1).contains(&stem_deg) {
+            continue;
+        }
+        let other = Implant { stem_anteversion_rad: stem_deg.to_radians(), ..implant.clone() };
+        let r = optimise_cup(&other, motion, &request.optimiser_settings())?;
+        stem_alternatives.push(StemAlternative {
+            stem_anteversion_deg: stem_deg,
+            recommended_anteversion_deg: r.cup.anteversion_deg(),
+            min_aid_deg: r.min_aid_rad.to_degrees(),
+        });
+    }
     Ok(CupAnalysis {
         recommended: OrientationResult::from_trajectory(&rec.trajectory),
         recommended_at_bound: rec.anteversion_at_bound,
@@ -234,6 +266,7 @@ pub fn analyse_cup(request: &CupRequest, motion: &HipMotion) -> Result<CupAnalys
         clinical: OrientationResult::from_trajectory(&clinical),
         lewinnek,
         map,
+        stem_alternatives,
     })
 }
 
@@ -265,6 +298,15 @@ mod tests {
         assert!((40.0..=45.0).contains(&a.recommended.inclination_deg));
         assert_eq!(a.lewinnek.orientations, 21 * 21);
         assert_eq!(a.map.min_aid_deg.len(), a.map.inclination_deg.len() * a.map.anteversion_deg.len());
+        // the stem either side: more stem anteversion, less cup (about 0.8° per degree)
+        let [lower, higher] = &a.stem_alternatives[..] else { panic!("{:?}", a.stem_alternatives) };
+        assert_eq!((lower.stem_anteversion_deg, higher.stem_anteversion_deg), (10.0, 20.0));
+        assert!(lower.recommended_anteversion_deg > a.recommended.anteversion_deg + 2.5);
+        assert!(higher.recommended_anteversion_deg < a.recommended.anteversion_deg - 2.5);
+        let mut edge = req.clone();
+        edge.implant.stem_anteversion_deg = STEM_ANTEVERSION_RANGE_DEG.1;
+        let e = analyse_cup(&edge, &flexion_motion(95.0)).unwrap();
+        assert_eq!(e.stem_alternatives.len(), 1, "only the side inside the stem range");
         let deeper = analyse_cup(&req, &flexion_motion(110.0)).unwrap();
         assert!(deeper.recommended.anteversion_deg > a.recommended.anteversion_deg + 3.0);
         assert!(deeper.clinical.min_aid_deg < a.clinical.min_aid_deg);

@@ -30,6 +30,11 @@ test('the page loads, solves in a worker and shows a recommendation', async () =
     assert.match(await s.page.textContent('#rec-orientation'), /^\d+\.\d° \/ \d+\.\d°$/);
     assert.match(await s.page.textContent('#rec-aid'), /^-?\d+\.\d°$/);
     assert.ok(v.cup.recommended.min_aid_deg >= v.cup.clinical.min_aid_deg - 1e-9);
+    // the stem either side of the entered 15°: more stem anteversion, less cup anteversion
+    const [lo, hi] = v.cup.stem_alternatives;
+    assert.deepEqual([lo.stem_anteversion_deg, hi.stem_anteversion_deg], [10, 20]);
+    assert.ok(lo.recommended_anteversion_deg > v.cup.recommended.anteversion_deg && hi.recommended_anteversion_deg < v.cup.recommended.anteversion_deg);
+    assert.match(await s.page.textContent('#fact-stem'), /stem anteversion of 10° .* 20° .*\(15° entered/);
     for (const series of [v.simulation.pelvic_tilt_deg, v.simulation.hip_flexion_deg, v.cup.recommended.aid_deg]) {
       assert.ok(series.every(Number.isFinite), 'a plotted series holds a non-finite value');
     }

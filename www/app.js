@@ -274,6 +274,10 @@ function fillCard(view) {
   $('fact-lewinnek').className = lw.impinging > 0 ? 'bad' : '';
   $('fact-two-angle').textContent = `Two-angle optimum (inclination 30–50°): ${fmt(c.two_angle.inclination_deg)}°/${fmt(c.two_angle.anteversion_deg)}°, minimum AID ${fmt(c.two_angle.min_aid_deg)}°` +
     (c.recommended_at_bound ? '. The recommended anteversion sits on its search bound.' : '.');
+  const stem = Number($('stem_anteversion_deg').value);
+  $('fact-stem').textContent = `The femoral stem matters: with a stem anteversion of ${c.stem_alternatives.map((a) =>
+    `${fmt(a.stem_anteversion_deg, 0)}° the recommended anteversion would be ${fmt(a.recommended_anteversion_deg)}°`).join(', with ')}` +
+    ` (${fmt(stem, 0)}° entered, under Implant).`;
   const s = view.simulation;
   $('fact-motion').textContent = `Motion: peak hip flexion ${fmt(s.peak_hip_flexion_deg)}°, ΔSS ${fmt(s.delta_ss_deg)}°, ΔLL ${fmt(s.delta_ll_deg)}° (standing − sitting).`;
   $('fact-solver').textContent = `Solver: ${s.status}${s.nlp_tolerance == null ? '' : ` to a tolerance of ${s.nlp_tolerance.toExponential(0)}`}, ${s.iterations} iterations, ${fmt(s.solve_ms, 0)} ms on ${s.segments} collocation segments.`;

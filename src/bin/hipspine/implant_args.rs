@@ -49,11 +49,7 @@ pub fn implant_from_args(args: &Args) -> Result<Implant, String> {
 
 /// The implant as the user gave it (mm, degrees), for the JSON of every cup command.
 pub fn implant_json(implant: &Implant) -> serde_json::Value {
-    let mut v = serde_json::to_value(ImplantInput::from_implant(implant)).expect("plain numbers serialise");
-    for x in v.as_object_mut().expect("an object").values_mut() {
-        *x = serde_json::json!(round(x.as_f64().expect("a number")));
-    }
-    v
+    serde_json::to_value(ImplantInput::from_implant(implant)).expect("plain numbers serialise")
 }
 
 /// One line naming the implant and the seat, printed above every cup command's text output.
@@ -63,16 +59,12 @@ pub fn inputs_line(implant: &Implant, sitting_knee_deg: f64) -> String {
         "Inputs: seat knee {sitting_knee_deg}°; implant head {} mm, neck {} mm, cup opening {}°, neck–shaft {}°, stem flexion {}°, adduction {}°, anteversion {}°{}",
         i.head_diameter_mm,
         i.neck_diameter_mm,
-        round(i.cup_opening_deg),
-        round(i.neck_shaft_angle_deg),
-        round(i.stem_flexion_deg),
-        round(i.stem_adduction_deg),
-        round(i.stem_anteversion_deg),
+        i.cup_opening_deg,
+        i.neck_shaft_angle_deg,
+        i.stem_flexion_deg,
+        i.stem_adduction_deg,
+        i.stem_anteversion_deg,
         if *implant == Implant::default() { " (Table 9, stem 15°)" } else { "" }
     )
 }
 
-/// Degrees back from radians, shown as typed (130 not 130.00000000000003).
-fn round(v: f64) -> f64 {
-    (v * 1e9).round() / 1e9
-}
