@@ -75,18 +75,26 @@ fn frames<S: Scalar>(model: &Model, q: &[S; N]) -> Frames<S> {
     f
 }
 
+/// Joint positions from the frames: the ankle at the origin, each joint at the tip of the link
+/// below it.
+#[inline]
+fn joint_positions<S: Scalar>(f: &Frames<S>) -> [[S; 2]; N] {
+    let mut p = [[S::zero(); 2]; N];
+    for i in 1..N {
+        p[i] = [p[i - 1][0] + f.link[i - 1][0], p[i - 1][1] + f.link[i - 1][1]];
+    }
+    p
+}
+
 /// Positions of every joint and COM, whole-body COM, pelvic tilt, lumbar lordosis, hip flexion
 /// and sacral slope at posture `q` (rad).
 pub fn kinematics<S: Scalar>(model: &Model, q: &[S; N]) -> Kinematics<S> {
     let f = frames(model, q);
     let z = S::zero();
-    let mut p = [[z; 2]; N];
+    let p = joint_positions(&f);
     let mut c = [[z; 2]; N];
     let mut acc = [z; 2];
     for i in 0..N {
-        if i > 0 {
-            p[i] = [p[i - 1][0] + f.link[i - 1][0], p[i - 1][1] + f.link[i - 1][1]];
-        }
         c[i] = [p[i][0] + f.com[i][0], p[i][1] + f.com[i][1]];
         let m = model.segments[i].mass_kg;
         acc = [acc[0] + c[i][0] * m, acc[1] + c[i][1] * m];
@@ -291,13 +299,18 @@ pub struct GroundReaction<S> {
 /// no free moment: x_cop = (M_ankle − h·F_x) / F_y.
 pub fn ground_reaction<S: Scalar>(model: &Model, q: &[S; N], qd: &[S; N], qdd: &[S; N]) -> GroundReaction<S> {
     let (_, f_shank, n_shank) = rnea(model, q, qd, qdd, model.gravity_m_s2);
-    let wf = model.feet.mass_kg * model.gravity_m_s2;
-    // feet at rest: R − F_shank − m_f g ŷ = 0;  M_R − N_shank + r_f × (−m_f g ŷ) = 0
-    let force = [f_shank[0], f_shank[1] + wf];
-    let moment = n_shank + wf * model.feet.com_m[0];
+    let (force, moment) = ground_from_shank(model, f_shank, n_shank);
     let h = model.feet.ankle_height_m;
     let cop_x = (moment - force[0] * h) / force[1];
     GroundReaction { force, moment_about_ankle: moment, cop_x }
+}
+
+/// The ground's force and moment about the ankle from what the feet exert on the shanks, the
+/// feet at rest: R − F_shank − m_f g ŷ = 0;  M_R − N_shank + r_f × (−m_f g ŷ) = 0.
+#[inline]
+fn ground_from_shank<S: Scalar>(model: &Model, f_shank: [S; 2], n_shank: S) -> ([S; 2], S) {
+    let wf = model.feet.mass_kg * model.gravity_m_s2;
+    ([f_shank[0], f_shank[1] + wf], n_shank + wf * model.feet.com_m[0])
 }
 
 /// Inverse dynamics, ground reaction and joint positions at one point, from one pass over the
@@ -320,18 +333,8 @@ pub struct PointDynamics<S> {
 pub fn point_dynamics<S: Scalar>(model: &Model, q: &[S; N], qd: &[S; N], qdd: &[S; N]) -> PointDynamics<S> {
     let f = frames(model, q);
     let (torques, f_shank, n_shank) = rnea_in(model, &f, qd, qdd, model.gravity_m_s2);
-    let wf = model.feet.mass_kg * model.gravity_m_s2;
-    let z = S::zero();
-    let mut p = [[z; 2]; N];
-    for i in 1..N {
-        p[i] = [p[i - 1][0] + f.link[i - 1][0], p[i - 1][1] + f.link[i - 1][1]];
-    }
-    PointDynamics {
-        torques,
-        ground_force: [f_shank[0], f_shank[1] + wf],
-        ground_moment: n_shank + wf * model.feet.com_m[0],
-        joint_positions: p,
-    }
+    let (ground_force, ground_moment) = ground_from_shank(model, f_shank, n_shank);
+    PointDynamics { torques, ground_force, ground_moment, joint_positions: joint_positions(&f) }
 }
 
 /// The residual and its full Jacobian with respect to (q, q̇, q̈).
