@@ -194,15 +194,21 @@ pub fn joint_passive_torque<S: Scalar>(level: LumbarLevel, angle_rad: S, rate_ra
 /// Computes the neutral posture of `level` (rad from the geometric zero) by bisection of the
 /// elastic torque on [−0.5, 0.5] rad; the source of [`NEUTRAL_ANGLE_RAD`].
 pub fn compute_neutral_angle(level: LumbarLevel) -> f64 {
-    let t = |x: f64| passive_torques_geometric(level, x, 0.0, 1.0).total();
-    let (mut lo, mut hi) = (-0.5, 0.5);
-    // t is decreasing (a stable joint): positive in extension, negative in flexion.
-    for _ in 0..200 {
+    // the torque is decreasing (a stable joint): positive in extension, negative in flexion
+    bisect(-0.5, 0.5, |x| passive_torques_geometric(level, x, 0.0, 1.0).total())
+}
+
+/// A root of the monotone `f` on [lo, hi] by bisection (f(lo) and f(hi) of opposite signs, or
+/// the end where |f| is smaller): 100 halvings, past the resolution of an f64 on any bracket
+/// this crate uses. Also the sitting calibration's solver (`crate::sts::sitting_lumbar_flexion`).
+pub(crate) fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let rising = f(hi) > f(lo);
+    for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
-        if t(mid) > 0.0 {
-            lo = mid;
-        } else {
+        if (f(mid) > 0.0) == rising {
             hi = mid;
+        } else {
+            lo = mid;
         }
     }
     0.5 * (lo + hi)

@@ -32,7 +32,7 @@ use crate::error::InputError;
 use crate::model::anthropometry::{FUSED_HALF_RANGE_DEG, JOINT_RANGE_DEG};
 use crate::model::{forward_dynamics, kinematics, Model, FIRST_LUMBAR_JOINT, JOINT_NAMES, N_JOINTS};
 use crate::nlp::{SolverOptions, SolverStatus};
-use crate::spine::{LumbarLevel, SpineCondition};
+use crate::spine::{bisect, LumbarLevel, SpineCondition};
 use problem::*;
 
 const N: usize = N_JOINTS;
@@ -147,21 +147,6 @@ fn lumbar_flexion_under(spine: &SpineCondition, moment: f64) -> [f64; 6] {
 /// The largest sitting lumbar flexion of the normal spine the settings accept (deg): six levels
 /// at 4° each, below the non-monotone stretch of the disc law (see `lumbar_flexion_under`).
 pub const MAX_SITTING_LUMBAR_FLEXION_DEG: f64 = 24.0;
-
-/// A root of the monotone `f` on [lo, hi] by bisection (f(lo) and f(hi) of opposite signs, or
-/// the end where |f| is smaller).
-fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let rising = f(hi) > f(lo);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if (f(mid) > 0.0) == rising {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
 
 /// The standing posture q (rad): ankle and knee as set, hip flexion such that the pelvis stands
 /// at the standing pelvic tilt; spine at its neutral angles.
