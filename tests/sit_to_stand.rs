@@ -249,6 +249,29 @@ fn warm_start_after_a_stiffness_change_needs_fewer_iterations() {
 }
 
 #[test]
+fn the_progress_callback_counts_every_iteration_of_a_warm_solve_on_the_same_or_another_grid() {
+    use std::sync::{Arc, Mutex};
+    let seen = Arc::new(Mutex::new(Vec::<usize>::new()));
+    let mut sts = SitToStand::new();
+    let sink = seen.clone();
+    sts.set_progress(Some(Box::new(move |i| sink.lock().unwrap().push(i))));
+    let settings = StsSettings::default();
+    let base = normal();
+    for segments in [25, 30] {
+        // 30 segments: the previous solution is interpolated onto the new grid (the path of a
+        // grid continuation), which must report its iterations as the same-grid warm start does
+        let moved = Scenario { stiffness_factor: 1.1, segments, name: "custom".into(), ..Scenario::named("normal").unwrap() };
+        seen.lock().unwrap().clear();
+        let warm = sts.solve_warm(&moved, &settings, base).unwrap();
+        let calls = seen.lock().unwrap().clone();
+        assert_eq!(warm.result.status, "converged", "{segments} segments");
+        assert!(warm.result.iterations > 0);
+        assert_eq!(calls.len(), warm.result.iterations, "{segments} segments: callback calls {calls:?}");
+        assert_eq!(calls, (0..warm.result.iterations).collect::<Vec<_>>(), "{segments} segments");
+    }
+}
+
+#[test]
 fn bad_scenarios_are_rejected_with_field_and_range() {
     let ok = Scenario::default();
     let cases: Vec<(Scenario, &str)> = vec![

@@ -388,16 +388,27 @@ impl CollocationSolver {
         problem: &OcpProblem<F>,
         previous: &OcpSolution,
     ) -> Result<OcpSolution, InputError> {
+        self.solve_warm_with_callback(problem, previous, &mut |_| true)
+    }
+
+    /// [`CollocationSolver::solve_warm`] with a progress hook, called once per NLP iteration
+    /// whichever way the warm start goes; return `false` from it to stop (status `UserStop`).
+    pub fn solve_warm_with_callback<F: OcpFunctions>(
+        &mut self,
+        problem: &OcpProblem<F>,
+        previous: &OcpSolution,
+        callback: &mut dyn FnMut(&IterationInfo) -> bool,
+    ) -> Result<OcpSolution, InputError> {
         problem.validate()?;
         if !previous.nlp.x.iter().all(|v| v.is_finite()) || previous.time.len() < 2 {
-            return self.run(problem, None);
+            return self.solve_with_callback(problem, None, callback);
         }
         let o = &problem.options;
         let n_vars = n_nlp_variables(problem);
         if previous.method == o.method && previous.segments == o.segments && previous.nlp.x.len() == n_vars {
-            self.run(problem, Some(previous))
+            self.solve_with_callback(problem, Some(previous), callback)
         } else {
-            self.refine(problem, previous)
+            self.refine_with_callback(problem, previous, callback)
         }
     }
 
@@ -408,16 +419,25 @@ impl CollocationSolver {
         problem: &OcpProblem<F>,
         coarse: &OcpSolution,
     ) -> Result<OcpSolution, InputError> {
+        self.refine_with_callback(problem, coarse, &mut |_| true)
+    }
+
+    fn refine_with_callback<F: OcpFunctions>(
+        &mut self,
+        problem: &OcpProblem<F>,
+        coarse: &OcpSolution,
+        callback: &mut dyn FnMut(&IterationInfo) -> bool,
+    ) -> Result<OcpSolution, InputError> {
         problem.validate()?;
         let usable = coarse.time.len() >= 2 && coarse.nlp.x.iter().all(|v| v.is_finite());
         if !usable {
-            return self.run(problem, None);
+            return self.solve_with_callback(problem, None, callback);
         }
         let n = 2 * problem.options.method.n_points(problem.options.segments);
         let guess = coarse.as_guess(n);
         self.nlp.set_options(problem.options.nlp.clone())?;
         let tr = Transcription::with_guess(problem, &guess);
-        let sol = self.nlp.solve(&tr);
+        let sol = self.nlp.solve_with_callback(&tr, None, callback);
         Ok(tr.solution(sol))
     }
 

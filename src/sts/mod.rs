@@ -526,7 +526,7 @@ impl SitToStand {
                 spent += near_ocp.iterations;
                 if near_ocp.status == SolverStatus::Solved && spent < budget {
                     problem.options.nlp.max_iterations = (budget - spent).min(COLD_ATTEMPT_ITERATIONS);
-                    let mut ocp = self.solver.solve_warm(&problem, &near_ocp)?;
+                    let mut ocp = self.warm_across_grids(&problem, &near_ocp)?;
                     attempts.push(SolveAttempt::of("continuation", &problem, &ocp));
                     spent += ocp.iterations;
                     if ocp.status == SolverStatus::Solved {
@@ -573,6 +573,18 @@ impl SitToStand {
         })
     }
 
+    /// A warm start from a solution on another grid (interpolated as the guess), with the
+    /// progress callback, so the page's iteration counter runs through a grid continuation too.
+    fn warm_across_grids(&mut self, problem: &OcpProblem<StsFunctions>, previous: &OcpSolution) -> Result<OcpSolution, InputError> {
+        let progress = &mut self.progress;
+        self.solver.solve_warm_with_callback(problem, previous, &mut |info| {
+            if let Some(p) = progress.as_mut() {
+                p(info.iteration);
+            }
+            true
+        })
+    }
+
     /// Warm solve from a neighbouring scenario's solution (the slider case). Same fused levels
     /// and grid: primal–dual warm start; otherwise the previous trajectory (its joint motion)
     /// is the guess.
@@ -589,7 +601,7 @@ impl SitToStand {
             if previous.ocp.segments == problem.options.segments && previous.ocp.method == problem.options.method {
                 self.run(&problem, Some(&previous.ocp))?
             } else {
-                self.solver.solve_warm(&problem, &previous.ocp)?
+                self.warm_across_grids(&problem, &previous.ocp)?
             }
         } else {
             // carry the joint motion over (rescaled in time), rebuild the fused-angle rows
