@@ -539,6 +539,33 @@ fn cli_implant_options_are_refused_by_name_and_range_before_any_solve() {
 }
 
 #[test]
+fn cli_options_given_twice_without_a_value_or_unknown_are_refused_by_name() {
+    for (args, want) in [
+        // the last one must not win silently
+        (vec!["aid", "--inclination", "42", "--inclination", "60"], "`--inclination` is given twice"),
+        (vec!["aid", "--json", "--json"], "`--json` is given twice"),
+        // a switch with a value would otherwise be read as the switch, or ignored
+        (vec!["aid", "--json=false"], "`--json` takes no value"),
+        // a typo of a switch is an unknown option, not an option waiting for its value
+        (vec!["aid", "--jsn"], "unknown option `--jsn`"),
+        (vec!["model", "--csv"], "unknown option `--csv`"),
+        // an option of the command without its value, at the end or before another option
+        (vec!["aid", "--inclination"], "`--inclination` needs a value"),
+        (vec!["aid", "--inclination", "--json"], "`--inclination` needs a value"),
+        (vec!["compare", "--measured"], "`--measured` needs a value"),
+    ] {
+        let out = hipspine(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?} must fail as bad input");
+        let e = String::from_utf8(out.stderr).unwrap();
+        assert!(e.contains(want), "{args:?}: {e}");
+        assert!(out.stdout.is_empty());
+    }
+    // a negative value is a value, not an option
+    let out = hipspine(&["optimize-cup", "--stem-anteversion", "-5", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
 fn cli_help_after_a_command_prints_the_help() {
     let out = hipspine(&["optimize-cup", "--help"]);
     assert!(out.status.success());

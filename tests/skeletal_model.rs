@@ -390,6 +390,30 @@ fn cli_model_prints_segments_and_joints() {
 }
 
 #[test]
+fn cli_model_json_is_the_library_model() {
+    let out = hipspine(&["model", "--json", "--height-cm", "190", "--mass-kg", "80"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let m = Model::new(&Patient { height_cm: 190.0, mass_kg: 80.0 }, &SpineCondition::default()).unwrap();
+    let segs = v["segments"].as_array().unwrap();
+    assert_eq!(segs.len(), m.segments.len());
+    for (j, s) in segs.iter().zip(&m.segments) {
+        assert_eq!(j["name"].as_str(), Some(s.name));
+        // serde_json reads a float back to within an ulp
+        assert!((j["mass_kg"].as_f64().unwrap() - s.mass_kg).abs() < 1e-12 * s.mass_kg);
+        assert!((j["length_m"].as_f64().unwrap() - s.length_m()).abs() < 1e-12);
+    }
+    let masses: f64 = segs.iter().map(|s| s["mass_kg"].as_f64().unwrap()).sum::<f64>() + v["feet"]["mass_kg"].as_f64().unwrap();
+    assert!((masses - v["total_mass_kg"].as_f64().unwrap()).abs() < 1e-9);
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), N_JOINTS);
+    let b = m.joint_bounds();
+    assert!((joints[2]["bounds_deg"][1].as_f64().unwrap() - b[2].1.to_degrees()).abs() < 1e-9);
+    let both = hipspine(&["model", "--json", "--urdf"]);
+    assert!(String::from_utf8(both.stderr).unwrap().contains("choose one of --urdf and --json"));
+}
+
+#[test]
 fn cli_model_urdf_has_ten_revolute_joints_and_a_fixed_foot() {
     let out = hipspine(&["model", "--urdf"]);
     assert!(out.status.success());
@@ -435,6 +459,20 @@ fn cli_inverse_dynamics_matches_the_library_row_by_row() {
             let got: Vec<f64> = line.split(',').map(|t| t.parse().unwrap()).collect();
             let want = if no_passive { expect[k].1 } else { expect[k].0 };
             assert!(max_abs_diff(&got, &want) < 1e-5, "{got:?} vs {want:?}");
+        }
+        // the same torques as JSON, unrounded
+        args.push("--json");
+        let out = hipspine(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["passive_subtracted"].as_bool(), Some(!no_passive));
+        assert_eq!(v["joints"].as_array().unwrap().len(), N_JOINTS);
+        let rows = v["torques_nm"].as_array().unwrap();
+        assert_eq!(rows.len(), 3);
+        for (k, row) in rows.iter().enumerate() {
+            let got: Vec<f64> = row.as_array().unwrap().iter().map(|t| t.as_f64().unwrap()).collect();
+            let want = if no_passive { expect[k].1 } else { expect[k].0 };
+            assert!(max_abs_diff(&got, &want) < 1e-12, "{got:?} vs {want:?}");
         }
     }
     std::fs::remove_file(path).ok();

@@ -6,34 +6,59 @@ use std::collections::BTreeMap;
 pub struct Args {
     values: BTreeMap<String, String>,
     switches: Vec<String>,
+    /// Options given without a value: an error at [`Args::finish`], worded by whether the
+    /// command has such an option ("needs a value") or not ("unknown option").
+    missing: Vec<String>,
     used: std::cell::RefCell<Vec<String>>,
 }
 
+/// Every flag of any command that takes no value: one of these given to a command that lacks it
+/// is an unknown option, not an option waiting for its value.
+const ALL_SWITCHES: [&str; 6] = ["json", "csv", "urdf", "no-passive", "detail", "no-table10"];
+
 impl Args {
-    /// `switch_names` are the flags that take no value (e.g. `json`, `csv`, `urdf`).
+    /// `switch_names` are the flags that take no value (e.g. `json`, `csv`, `urdf`). An option
+    /// given twice, or a switch given a value (`--json=false`), is refused here; an option
+    /// without its value or unknown to the command, at [`Args::finish`].
     pub fn parse(raw: &[String], switch_names: &[&str]) -> Result<Args, String> {
         let mut values = BTreeMap::new();
-        let mut switches = Vec::new();
+        let mut switches: Vec<String> = Vec::new();
+        let mut missing: Vec<String> = Vec::new();
         let mut i = 0;
         while i < raw.len() {
             let a = &raw[i];
             let Some(name) = a.strip_prefix("--") else {
                 return Err(format!("unexpected argument `{a}` (options start with --)"));
             };
-            if let Some((k, v)) = name.split_once('=') {
-                values.insert(k.to_string(), v.to_string());
-            } else if switch_names.contains(&name) {
-                switches.push(name.to_string());
-            } else {
-                let Some(v) = raw.get(i + 1) else {
-                    return Err(format!("`--{name}` needs a value"));
-                };
-                values.insert(name.to_string(), v.clone());
-                i += 1;
+            let (name, inline) = match name.split_once('=') {
+                Some((k, v)) => (k, Some(v.to_string())),
+                None => (name, None),
+            };
+            if name.is_empty() {
+                return Err(format!("unexpected argument `{a}` (an option needs a name after --)"));
+            }
+            if values.contains_key(name) || switches.iter().any(|s| s == name) || missing.iter().any(|s| s == name) {
+                return Err(format!("`--{name}` is given twice; give it once"));
+            }
+            let is_switch = switch_names.contains(&name) || ALL_SWITCHES.contains(&name);
+            match inline {
+                Some(_) if is_switch => return Err(format!("`--{name}` takes no value (give `--{name}` alone)")),
+                Some(v) => {
+                    values.insert(name.to_string(), v);
+                }
+                None if is_switch => switches.push(name.to_string()),
+                None => match raw.get(i + 1) {
+                    // a value may be negative (`-5`) but is never another option
+                    Some(v) if !v.starts_with("--") => {
+                        values.insert(name.to_string(), v.clone());
+                        i += 1;
+                    }
+                    _ => missing.push(name.to_string()),
+                },
             }
             i += 1;
         }
-        Ok(Args { values, switches, used: Default::default() })
+        Ok(Args { values, switches, missing, used: Default::default() })
     }
 
     pub fn flag(&self, name: &str) -> bool {
@@ -65,13 +90,17 @@ impl Args {
         }
     }
 
-    /// Fails on any option that the command did not read (a typo must not pass silently).
+    /// Fails on any option that the command did not read (a typo must not pass silently) and on
+    /// an option of the command given without its value.
     pub fn finish(&self) -> Result<(), String> {
         let used = self.used.borrow();
-        for k in self.values.keys().chain(self.switches.iter()) {
+        for k in self.values.keys().chain(self.switches.iter()).chain(self.missing.iter()) {
             if !used.contains(k) {
                 return Err(format!("unknown option `--{k}` for this command (see `hipspine --help`)"));
             }
+        }
+        if let Some(k) = self.missing.first() {
+            return Err(format!("`--{k}` needs a value"));
         }
         Ok(())
     }

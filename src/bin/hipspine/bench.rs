@@ -10,6 +10,9 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let detail = args.flag("detail");
     let table10 = !args.flag("no-table10");
     args.finish()?;
+    if as_json && detail {
+        return Err("`--detail` prints text reports: give it without `--json`".into());
+    }
     let t0 = Instant::now();
     let now = move || t0.elapsed().as_secs_f64() * 1e3;
     let timings = hipspine::bench::run(&now, table10);
@@ -29,7 +32,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         println!();
         print!("{}", crate::bench_solver::run());
         println!();
-        print!("{}", crate::bench_sts::run());
+        print!("{}", crate::bench_sts::run(table10));
     }
     Ok(())
 }

@@ -5,7 +5,8 @@ use hipspine::sts::{Scenario, SitToStand, StsSettings, SCENARIO_NAMES};
 use std::time::Instant;
 
 /// The benchmark report.
-pub fn run() -> String {
+/// With `table10`, also each of the eight Table 10 scenarios cold, one after another.
+pub fn run(table10: bool) -> String {
     let settings = StsSettings::default();
     let mut out = String::from("sit-to-stand solves (native, this machine)\n");
     let mut sts = SitToStand::new();
@@ -42,6 +43,9 @@ pub fn run() -> String {
             c.result.status
         );
     }
+    if !table10 {
+        return out;
+    }
     out += "  Table 10 scenarios (cold each):\n";
     let all = Instant::now();
     for name in SCENARIO_NAMES {
@@ -60,6 +64,7 @@ pub fn run() -> String {
             Err(e) => out += &format!("    {name:22} rejected: {e}\n"),
         }
     }
-    out += &format!("  all eight: {:.0} ms (target < 2000 ms)\n", all.elapsed().as_secs_f64() * 1e3);
+    // one thread, one after another: the < 2 s target is the parallel Table 10 of the list above
+    out += &format!("  all eight, one after another: {:.0} ms\n", all.elapsed().as_secs_f64() * 1e3);
     out
 }

@@ -2,7 +2,7 @@
 
 use crate::args::{parse_number, Args};
 use crate::implant_args::{implant_from_args, implant_json, inputs_line};
-use crate::scenario_args::{scenario_from_args, settings_from_args};
+use crate::scenario_args::{motion_line, scenario_from_args, settings_from_args};
 use hipspine::implant::{aid_trajectory, classify_patient, optimise_cup, scan_orientations, CupOrientation, OptimiserSettings, OrientationGrid};
 use hipspine::sts::{SitToStand, StsResult};
 
@@ -16,7 +16,7 @@ fn simulate(args: &Args) -> Result<(StsResult, f64), String> {
     let mut sts = SitToStand::new();
     let solution = sts.solve(&scenario, &settings).map_err(|e| e.to_string())?;
     if solution.result.status != "converged" {
-        eprintln!("warning: the sit-to-stand solve ended `{}`; the numbers below come from its last iterate", solution.result.status);
+        crate::not_converged("the sit-to-stand solve", &solution.result.status);
     }
     Ok((solution.result, settings.sitting_knee_deg))
 }
@@ -39,16 +39,17 @@ pub fn run_aid(raw: &[String]) -> Result<(), String> {
     let aid_deg: Vec<f64> = t.aid_rad.iter().map(|a| a.to_degrees()).collect();
     if as_json {
         return json(&serde_json::json!({
-            "scenario": r.scenario.name, "status": r.status,
+            "scenario": r.scenario.name, "scenario_inputs": r.scenario, "status": r.status,
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "inclination_deg": inc, "anteversion_deg": ant,
             "percent_motion": r.percent_motion, "aid_deg": aid_deg,
-            "min_aid_deg": t.minimum.aid_rad.to_degrees(), "critical_percent": t.minimum.percent_of_motion,
+            "min_aid_deg": t.minimum.aid_rad.to_degrees(), "critical_percent": round9(t.minimum.percent_of_motion),
             "critical_side": t.minimum.side.name(), "impinges": t.impinges,
         }));
     }
     println!("θ_AID over the sit-to-stand, scenario {} ({}), cup {inc}°/{ant}° (radiographic)", r.scenario.name, r.status);
     println!("{}", inputs_line(&implant, knee));
+    println!("Motion: {}", motion_line(&r.scenario));
     println!("{:>8} {:>12} {:>10}", "% motion", "hip flex (°)", "AID (°)");
     for (i, a) in aid_deg.iter().enumerate() {
         println!("{:>8.1} {:>12.1} {:>10.2}", r.percent_motion[i], r.hip_flexion_deg[i], a);
@@ -73,7 +74,10 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
                 return Err(format!("`--inclination-range` must be two numbers `LO,HI` in degrees, got `{s}`"));
             };
             let lo = parse_number("inclination-range", a, 0.0, 90.0, "°")?;
-            let hi = parse_number("inclination-range", b, lo, 90.0, "°")?;
+            let hi = parse_number("inclination-range", b, 0.0, 90.0, "°")?;
+            if hi < lo {
+                return Err(format!("`--inclination-range` is `LO,HI` with LO ≤ HI, got {lo},{hi}"));
+            }
             (lo, hi)
         }
     };
@@ -86,24 +90,27 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     let category = classify_patient(&r.scenario.spine(), r.delta_ss_deg.to_radians()).map_err(|e| e.to_string())?;
     if as_json {
         return json(&serde_json::json!({
-            "scenario": r.scenario.name, "status": r.status,
+            "scenario": r.scenario.name, "scenario_inputs": r.scenario, "status": r.status,
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "inclination_range_deg": [lo, hi],
             "recommended_inclination_deg": rec.cup.inclination_deg(),
             "recommended_anteversion_deg": rec.cup.anteversion_deg(),
             "min_aid_deg": rec.min_aid_rad.to_degrees(),
-            "critical_percent": rec.critical.percent_of_motion,
+            "critical_percent": round9(rec.critical.percent_of_motion),
             "critical_side": rec.critical.side.name(),
             "anteversion_at_bound": rec.anteversion_at_bound,
             "two_angle_inclination_deg": two.cup.inclination_deg(),
             "two_angle_anteversion_deg": two.cup.anteversion_deg(),
             "two_angle_min_aid_deg": two.min_aid_rad.to_degrees(),
+            "two_angle_inclination_at_bound": two.inclination_at_bound,
+            "two_angle_anteversion_at_bound": two.anteversion_at_bound,
             "category": category.label_with_sacrum(),
             "delta_ss_deg": r.delta_ss_deg, "peak_hip_flexion_deg": r.peak_hip_flexion_deg,
         }));
     }
     println!("Scenario {} ({}), patient category {}", r.scenario.name, r.status, category.label_with_sacrum());
     println!("{}", inputs_line(&implant, knee));
+    println!("Motion: {}", motion_line(&r.scenario));
     println!(
         "Recommended cup (Eq. 11, inclination {lo}–{hi}°): inclination {:.1}°, anteversion {:.1}°",
         rec.cup.inclination_deg(),
@@ -116,8 +123,14 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
         rec.critical.side.name(),
         if rec.anteversion_at_bound { "; the anteversion sits on its search bound" } else { "" }
     );
+    let two_bounds = match (two.inclination_at_bound, two.anteversion_at_bound) {
+        (true, true) => "; both angles sit on their search bounds",
+        (true, false) => "; the inclination sits on its search bound",
+        (false, true) => "; the anteversion sits on its search bound",
+        (false, false) => "",
+    };
     println!(
-        "Two-angle optimum (inclination 30–50°): {:.1}° / {:.1}°, minimum AID {:.2}°",
+        "Two-angle optimum (inclination 30–50°): {:.1}° / {:.1}°, minimum AID {:.2}°{two_bounds}",
         two.cup.inclination_deg(),
         two.cup.anteversion_deg(),
         two.min_aid_rad.to_degrees()
@@ -135,36 +148,40 @@ pub fn run_lewinnek(raw: &[String]) -> Result<(), String> {
     let (r, knee) = simulate(&args)?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
     let scan = scan_orientations(&implant, &motion, &OrientationGrid::lewinnek(step.to_radians())).map_err(|e| e.to_string())?;
-    let incs: Vec<f64> = scan.inclination_rad.iter().map(|v| v.to_degrees()).collect();
-    let ants: Vec<f64> = scan.anteversion_rad.iter().map(|v| v.to_degrees()).collect();
+    // grid angles as the step made them: 30, not 29.999999999999996
+    let incs: Vec<f64> = scan.inclination_rad.iter().map(|v| round9(v.to_degrees())).collect();
+    let ants: Vec<f64> = scan.anteversion_rad.iter().map(|v| round9(v.to_degrees())).collect();
     let grid: Vec<Vec<f64>> = (0..incs.len()).map(|i| (0..ants.len()).map(|j| scan.min_aid(i, j).to_degrees()).collect()).collect();
-    let impinging: Vec<[f64; 2]> = scan.impinging.iter().map(|o| [o.cup.inclination_deg(), o.cup.anteversion_deg()]).collect();
+    let impinging: Vec<[f64; 2]> = scan.impinging.iter().map(|o| [round9(o.cup.inclination_deg()), round9(o.cup.anteversion_deg())]).collect();
     if as_json {
         return json(&serde_json::json!({
-            "scenario": r.scenario.name, "status": r.status,
+            "scenario": r.scenario.name, "scenario_inputs": r.scenario, "status": r.status,
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "inclination_deg": incs, "anteversion_deg": ants, "min_aid_deg": grid,
             "impinging": impinging,
-            "worst": {"inclination_deg": scan.worst.cup.inclination_deg(), "anteversion_deg": scan.worst.cup.anteversion_deg(),
-                      "min_aid_deg": scan.worst.critical.aid_rad.to_degrees(), "critical_percent": scan.worst.critical.percent_of_motion},
+            "worst": {"inclination_deg": round9(scan.worst.cup.inclination_deg()), "anteversion_deg": round9(scan.worst.cup.anteversion_deg()),
+                      "min_aid_deg": scan.worst.critical.aid_rad.to_degrees(), "critical_percent": round9(scan.worst.critical.percent_of_motion)},
         }));
     }
     println!("Minimum AID over the motion (°) inside the Lewinnek zone, scenario {} ({})", r.scenario.name, r.status);
     println!("{}", inputs_line(&implant, knee));
+    println!("Motion: {}", motion_line(&r.scenario));
+    // whole degrees for a whole-degree step, else one decimal (a 0.7° step would print 6 twice)
+    let decimals = if (step - step.round()).abs() < 1e-9 { 0 } else { 1 };
     print!("{:>10}", "inc \\ ant");
     for a in &ants {
-        print!("{a:>6.0}");
+        print!("{a:>6.decimals$}");
     }
     println!();
     for (i, inc) in incs.iter().enumerate() {
-        print!("{inc:>10.0}");
+        print!("{inc:>10.decimals$}");
         for v in &grid[i] {
             print!("{v:>6.1}");
         }
         println!();
     }
     println!(
-        "worst: {:.0}°/{:.0}° with {:.2}° at {:.0} % of the motion; {} of {} orientations impinge (AID ≤ 0)",
+        "worst: {:.decimals$}°/{:.decimals$}° with {:.2}° at {:.0} % of the motion; {} of {} orientations impinge (AID ≤ 0)",
         scan.worst.cup.inclination_deg(),
         scan.worst.cup.anteversion_deg(),
         scan.worst.critical.aid_rad.to_degrees(),
@@ -187,6 +204,10 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
     let settings = settings_from_args(&args)?;
     args.finish()?;
     let t = hipspine::table10::reproduce(&settings, &implant, grid).map_err(|e| e.to_string())?;
+    let unconverged: Vec<&str> = t.rows.iter().filter(|r| r.status != "converged").map(|r| r.scenario.as_str()).collect();
+    for r in t.rows.iter().filter(|r| r.status != "converged") {
+        crate::not_converged(&format!("the sit-to-stand solve of `{}`", r.scenario), &r.status);
+    }
     if as_json {
         return json(&t.rows);
     }
@@ -215,11 +236,31 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
     }
     println!("clin AID: minimum AID with 42°/23° (Vigdorchik); lit: with the category's literature orientation.");
     println!("status: the solver's end, the NLP tolerance the motion meets, its interior-point iterations.");
-    println!("\nThe paper's findings on our numbers:");
+    if unconverged.is_empty() {
+        println!("\nThe paper's findings on our numbers:");
+    } else {
+        // a finding read from an unconverged motion could hold or fail by the solver's accident
+        println!(
+            "\nThe paper's findings are not judged: {} of {} solves did not converge ({}); as read from their last iterates:",
+            unconverged.len(),
+            t.rows.len(),
+            unconverged.join(", ")
+        );
+    }
     for f in &t.findings {
-        println!("  [{}] {} ({})", if f.holds { "holds" } else { "FAILS" }, f.finding, f.detail);
+        let verdict = match (unconverged.is_empty(), f.holds) {
+            (false, _) => "not judged",
+            (true, true) => "holds",
+            (true, false) => "FAILS",
+        };
+        println!("  [{verdict}] {} ({})", f.finding, f.detail);
     }
     Ok(())
+}
+
+/// `v` rounded to 1e-9: a grid value or a % of motion as it was meant (40, not 40.00000000000001).
+fn round9(v: f64) -> f64 {
+    (v * 1e9).round() / 1e9
 }
 
 /// "5e-5", or "—" for a solve that did not converge.

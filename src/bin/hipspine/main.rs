@@ -26,29 +26,34 @@ COMMANDS
                        --height-cm H   height, 100 … 230 cm (default 176)
                        --mass-kg M     body mass, 20 … 250 kg (default 61.62)
                        --urdf          write the skeleton as URDF instead
+                       --json          the same as JSON
   inverse-dynamics   Joint torques (N·m) from states: one output row of 10 torques per input row.
                        --input FILE    CSV rows of q(10), qd(10), qdd(10) in rad, rad/s, rad/s²,
                                        joints in the order of `hipspine model`; an optional header
                        --no-passive    omit the passive spinal torques (default: u = ID − passive)
                        --height-cm H, --mass-kg M   as for `model`
+                       --json          the torques as JSON
   simulate           Predictive sit-to-stand (paper Eq. 8-9): summary, or the full result.
                        --json | --csv  the whole result (time series) instead of the summary
   convergence        Mesh convergence of the sit-to-stand: peak hip flexion, pelvic-tilt range
-                     and objective for 10 … 60 segments. Options as for `simulate`, or --json.
+                     and objective for 10 … 60 segments. Options as for `simulate` but --grid;
+                     --json.
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of
                                        `hipspine model`, pelvic_tilt, lumbar_lordosis), then rows;
                                        % motion from 0 (sitting) to 100 (standing), angles in °
+                                       (within ±180)
                        --json
   bench              Timings (median ms): inverse dynamics and its Jacobian, the NLP solver,
                      the sit-to-stand cold and warm, the cup analysis, Table 10.
                        --json  --detail (module reports)  --no-table10
   aid                θ_AID (Eq. 10) over the predicted motion for one cup orientation.
-                       --inclination D --anteversion D   radiographic (default 42, 23)
+                       --inclination D --anteversion D   radiographic, 0 … 90° and -45 … 70°
+                                                         (default 42, 23)
                        --json
   optimize-cup       The recommended cup (Eq. 11), the two-angle optimum, the category.
-                       --inclination-range LO,HI         default 40,45   --json
+                       --inclination-range LO,HI         0 … 90°, LO ≤ HI (default 40,45)   --json
   lewinnek           Minimum AID over the Lewinnek zone (5–25° ant, 30–50° inc), impinging cups.
                        --step D   grid step 0.2 … 5° (default 1°)  --json
   table10            The paper's Table 10 reproduced for its eight scenarios, with differences
@@ -59,11 +64,23 @@ IMPLANT_OPTIONS
   help               This text.
 
 Angles are printed in degrees, moments in N·m.
+Exit code: 0 done; 2 bad input (the message names the option and its range); 3 done, but a solve
+did not converge (the output is printed from its last iterate and a warning names it on stderr).
 ";
 
 const COMMANDS: [&str; 11] = [
     "fsu", "aid", "optimize-cup", "lewinnek", "table10", "model", "inverse-dynamics", "simulate", "convergence", "compare", "bench",
 ];
+
+/// Set when a solve ended without converging: its numbers are printed (from the last iterate,
+/// and said so on stderr), and the exit code is 3, so a batch script can find such runs.
+static UNCONVERGED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Warns on stderr that `what` ended `status` (not converged) and marks the run for exit code 3.
+pub fn not_converged(what: &str, status: &str) {
+    eprintln!("warning: {what} ended `{status}` (not converged); its numbers come from the last iterate");
+    UNCONVERGED.store(true, std::sync::atomic::Ordering::Relaxed);
+}
 
 fn help() -> String {
     HELP.replace("SCENARIO_OPTIONS\n", scenario_args::HELP).replace("IMPLANT_OPTIONS\n", implant_args::HELP)
@@ -118,5 +135,8 @@ fn main() {
     if let Err(e) = result {
         eprintln!("error: {e}");
         std::process::exit(2);
+    }
+    if UNCONVERGED.load(std::sync::atomic::Ordering::Relaxed) {
+        std::process::exit(3);
     }
 }

@@ -18,13 +18,40 @@ fn patient_from(args: &Args) -> Result<Patient, String> {
 
 /// `hipspine model [--height-cm H] [--mass-kg M] [--urdf]`.
 pub fn run_model(raw: &[String]) -> Result<(), String> {
-    let args = Args::parse(raw, &["urdf"])?;
+    let args = Args::parse(raw, &["urdf", "json"])?;
     let patient = patient_from(&args)?;
-    let urdf = args.flag("urdf");
+    let (urdf, json) = (args.flag("urdf"), args.flag("json"));
     args.finish()?;
+    if urdf && json {
+        return Err("choose one of --urdf and --json".into());
+    }
     let model = Model::new(&patient, &SpineCondition::default()).map_err(|e| e.to_string())?;
-    print!("{}", if urdf { urdf_text(&model) } else { describe(&model) });
+    if json {
+        println!("{}", serde_json::to_string_pretty(&model_json(&model)).map_err(|e| e.to_string())?);
+    } else {
+        print!("{}", if urdf { urdf_text(&model) } else { describe(&model) });
+    }
     Ok(())
+}
+
+/// What [`describe`] prints, as JSON (SI units, angles in degrees).
+fn model_json(model: &Model) -> serde_json::Value {
+    let b = model.joint_bounds();
+    let f = model.feet;
+    serde_json::json!({
+        "patient": {"height_cm": model.patient.height_cm, "mass_kg": model.patient.mass_kg},
+        "total_mass_kg": model.total_mass_kg(),
+        "segments": model.segments.iter().map(|seg| serde_json::json!({
+            "name": seg.name, "length_m": seg.length_m(), "mass_kg": seg.mass_kg,
+            "inertia_kg_m2": seg.inertia_kg_m2, "com_m": seg.com_m,
+        })).collect::<Vec<_>>(),
+        "feet": {"mass_kg": f.mass_kg, "com_m": f.com_m, "heel_x_m": f.heel_x_m, "toe_x_m": f.toe_x_m, "ankle_height_m": f.ankle_height_m},
+        "joints": (0..N_JOINTS).map(|i| serde_json::json!({
+            "index": i, "name": JOINT_NAMES[i], "positive": JOINT_POSITIVE[i], "sign": model.joint_sign[i],
+            "offset_deg": model.joint_offset_rad[i].to_degrees(),
+            "bounds_deg": [b[i].0.to_degrees(), b[i].1.to_degrees()],
+        })).collect::<Vec<_>>(),
+    })
 }
 
 /// The human-readable description: segments and joints.
@@ -131,18 +158,24 @@ pub fn urdf_text(model: &Model) -> String {
 
 /// `hipspine inverse-dynamics --input states.csv [--no-passive] [--height-cm H] [--mass-kg M]`.
 pub fn run_inverse_dynamics(raw: &[String]) -> Result<(), String> {
-    let args = Args::parse(raw, &["no-passive"])?;
+    let args = Args::parse(raw, &["no-passive", "json"])?;
     let patient = patient_from(&args)?;
-    let no_passive = args.flag("no-passive");
-    let input = args.string("input").ok_or("`--input` is required: a CSV file of q(10), qd(10), qdd(10) per row (rad)")?;
+    let (no_passive, json) = (args.flag("no-passive"), args.flag("json"));
+    let input = args.string("input");
     args.finish()?;
+    let input = input.ok_or("`--input` is required: a CSV file of q(10), qd(10), qdd(10) per row (rad)")?;
     let model = Model::new(&patient, &SpineCondition::default()).map_err(|e| e.to_string())?;
     let text = std::fs::read_to_string(&input).map_err(|e| format!("`--input`: cannot read `{input}`: {e}"))?;
     let rows = parse_states(&text).map_err(|e| format!("`{input}`: {e}"))?;
+    let torques: Vec<[f64; N_JOINTS]> = rows.iter().map(|(q, qd, qdd)| skeleton::residual(&model, q, qd, qdd, !no_passive)).collect();
+    if json {
+        let v = serde_json::json!({"joints": JOINT_NAMES, "passive_subtracted": !no_passive, "torques_nm": torques});
+        println!("{}", serde_json::to_string(&v).map_err(|e| e.to_string())?);
+        return Ok(());
+    }
     let mut out = String::new();
     let _ = writeln!(out, "{}", JOINT_NAMES.map(|n| format!("{n}_Nm")).join(","));
-    for (q, qd, qdd) in rows {
-        let tau = skeleton::residual(&model, &q, &qd, &qdd, !no_passive);
+    for tau in &torques {
         let _ = writeln!(out, "{}", tau.map(|t| format!("{t:.6}")).join(","));
     }
     print!("{out}");

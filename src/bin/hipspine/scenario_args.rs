@@ -25,10 +25,9 @@ pub fn settings_from_args(args: &Args) -> Result<StsSettings, String> {
 pub fn scenario_from_args(args: &Args) -> Result<Scenario, String> {
     let name = args.string("scenario").unwrap_or_else(|| "normal".into());
     let mut s = Scenario::named(&name).map_err(|e| format!("`--scenario`: {}", e.message))?;
-    let mut custom = false;
+    let named = s.clone();
     if args.string("stiffness").is_some() {
         s.stiffness_factor = args.number("stiffness", 1.0, 1.0, 3.0, "")?;
-        custom = true;
     }
     if let Some(list) = args.string("fused") {
         s.fused_levels.clear();
@@ -41,15 +40,35 @@ pub fn scenario_from_args(args: &Args) -> Result<Scenario, String> {
                 s.fused_levels.push(level);
             }
         }
-        custom = true;
     }
     s.height_cm = args.number("height-cm", s.height_cm, 100.0, 230.0, "cm")?;
     s.mass_kg = args.number("mass-kg", s.mass_kg, 20.0, 250.0, "kg")?;
     s.duration_s = args.number("duration-s", s.duration_s, 0.8, 4.0, "s")?;
     s.segments = args.integer("grid", s.segments, 8, 200)?;
-    if custom {
+    // another spine than the named one is no longer that scenario (the patient, duration and
+    // grid are recorded beside the name: `motion_line`, and the JSON's `scenario_inputs`)
+    let mut named_fused = named.fused_levels.clone();
+    let mut fused = s.fused_levels.clone();
+    named_fused.sort_by_key(|l| l.name());
+    fused.sort_by_key(|l| l.name());
+    if s.stiffness_factor != named.stiffness_factor || fused != named_fused {
         s.name = "custom".into();
     }
     s.validate().map_err(|e| e.to_string())?;
     Ok(s)
+}
+
+/// The motion's inputs in one line: what a result must be traced back to.
+pub fn motion_line(sc: &Scenario) -> String {
+    let fused: Vec<&str> = sc.fused_levels.iter().map(|l| l.name()).collect();
+    format!(
+        "sit-to-stand `{}`: stiffness ×{}, fused [{}], {} cm, {} kg, {} s, {} segments",
+        sc.name,
+        sc.stiffness_factor,
+        fused.join(", "),
+        sc.height_cm,
+        sc.mass_kg,
+        sc.duration_s,
+        sc.segments
+    )
 }

@@ -22,6 +22,9 @@ pub fn run_simulate(raw: &[String]) -> Result<(), String> {
     let sol = SitToStand::new().solve(&scenario, &settings).map_err(|e| e.to_string())?;
     let mut r = sol.result;
     r.solve_ms = t.elapsed().as_secs_f64() * 1e3;
+    if r.status != "converged" {
+        crate::not_converged("the sit-to-stand solve", &r.status);
+    }
     if json {
         println!("{}", serde_json::to_string(&r).map_err(|e| e.to_string())?);
     } else if csv {
@@ -34,18 +37,8 @@ pub fn run_simulate(raw: &[String]) -> Result<(), String> {
 
 fn summary(r: &StsResult) -> String {
     let mut s = String::new();
-    let sc = &r.scenario;
-    let fused: Vec<&str> = sc.fused_levels.iter().map(|l| l.name()).collect();
-    s += &format!(
-        "sit-to-stand `{}`: stiffness ×{}, fused [{}], {} cm, {} kg, {} s, {} segments\n",
-        sc.name,
-        sc.stiffness_factor,
-        fused.join(", "),
-        sc.height_cm,
-        sc.mass_kg,
-        sc.duration_s,
-        sc.segments
-    );
+    s += &crate::scenario_args::motion_line(&r.scenario);
+    s += "\n";
     s += &format!(
         "status {} (NLP tolerance {}) after {} iterations in {:.0} ms; objective {:.4} (torques {:.4}, jerk {:.4})\n",
         r.status, crate::cup::tolerance_text(r.nlp_tolerance), r.iterations, r.solve_ms, r.objective, r.torque_cost, r.jerk_cost
@@ -123,6 +116,9 @@ fn to_csv(r: &StsResult) -> String {
 /// `hipspine convergence [--scenario NAME] [custom options] [--json]`.
 pub fn run_convergence(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json"])?;
+    if args.string("grid").is_some() {
+        return Err("`--grid` is not an option of convergence: it solves on 10, 15, 20, 25, 30, 40, 50 and 60 segments".into());
+    }
     let scenario = scenario_from_args(&args)?;
     let settings = settings_from_args(&args)?;
     let json = args.flag("json");
@@ -130,6 +126,9 @@ pub fn run_convergence(raw: &[String]) -> Result<(), String> {
     let grids = [10, 15, 20, 25, 30, 40, 50, 60];
     let t = Instant::now();
     let rows = mesh_convergence(&scenario, &settings, &grids).map_err(|e| e.to_string())?;
+    for r in rows.iter().filter(|r| r.status != "converged") {
+        crate::not_converged(&format!("the {}-segment solve", r.segments), &r.status);
+    }
     if json {
         println!("{}", serde_json::to_string(&rows).map_err(|e| e.to_string())?);
         return Ok(());
@@ -143,7 +142,9 @@ pub fn run_convergence(raw: &[String]) -> Result<(), String> {
             r.segments, r.status, r.iterations, r.peak_hip_flexion_deg, r.pelvic_tilt_range_deg, r.objective
         );
     }
-    if let Some(l) = last {
+    if let Some(l) = last.as_ref().filter(|l| l.status != "converged") {
+        println!("no changes against the finest grid: its solve ({} segments) did not converge", l.segments);
+    } else if let Some(l) = last {
         println!("changes against the finest grid ({} segments):", l.segments);
         for r in &rows {
             println!(
@@ -162,26 +163,27 @@ pub fn run_convergence(raw: &[String]) -> Result<(), String> {
 /// measured sit-to-stand, joint by joint (paper Eq. 12, Table 8).
 pub fn run_compare(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json"])?;
-    let Some(path) = args.string("measured") else {
-        return Err("`--measured` is required: a CSV with the header `percent,<angle>,…` (see `hipspine --help`)".into());
-    };
+    let path = args.string("measured");
     let scenario = scenario_from_args(&args)?;
     let settings = settings_from_args(&args)?;
     let as_json = args.flag("json");
     args.finish()?;
+    let Some(path) = path else {
+        return Err("`--measured` is required: a CSV with the header `percent,<angle>,…` (see `hipspine --help`)".into());
+    };
     let text = std::fs::read_to_string(&path).map_err(|e| format!("`--measured`: cannot read `{path}`: {e}"))?;
     let measured = parse_measured_csv(&text).map_err(|e| format!("`{path}`: {e}"))?;
     let sol = SitToStand::new().solve(&scenario, &settings).map_err(|e| e.to_string())?;
     let r = &sol.result;
     if r.status != "converged" {
-        eprintln!("warning: the sit-to-stand solve ended `{}`; the comparison uses its last iterate", r.status);
+        crate::not_converged("the sit-to-stand solve", &r.status);
     }
     let rows = compare(r, &measured).map_err(|e| format!("`{path}`: {e}"))?;
     if as_json {
         println!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({
-                "scenario": r.scenario.name, "status": r.status, "sitting_knee_deg": settings.sitting_knee_deg,
+                "scenario": r.scenario.name, "scenario_inputs": r.scenario, "status": r.status, "sitting_knee_deg": settings.sitting_knee_deg,
                 "grid_points": r.percent_motion.len(), "comparisons": rows,
             }))
             .map_err(|e| e.to_string())?
