@@ -474,6 +474,9 @@ fn a_measured_csv_is_read_or_refused_by_line_column_and_name() {
     let m = parse_measured_csv("# mocap, subject 2\npercent, knee, hip\n0, 95, 66\n\n50, 90, 100\n100, 0, 0\n").unwrap();
     assert_eq!(m.percent_motion, vec![0.0, 50.0, 100.0]);
     assert_eq!(m.curves[1], ("hip".to_string(), vec![66.0, 100.0, 0.0]));
+    // a spreadsheet's "CSV UTF-8" starts with a byte-order mark, and may end lines with CR LF
+    let bom = parse_measured_csv("\u{feff}percent,knee\r\n0,95\r\n100,0\r\n").unwrap();
+    assert_eq!(bom.curves, vec![("knee".to_string(), vec![95.0, 0.0])]);
     for (text, field, words) in [
         ("", "csv", "is empty"),
         ("time,knee\n0,1\n100,2\n", "csv", "line 1: the header must be `percent`"),
@@ -484,6 +487,10 @@ fn a_measured_csv_is_read_or_refused_by_line_column_and_name() {
         ("percent,knee\n0,95\n90,0\n", "percent_motion", "from 0 (sitting) to 100 (standing), got 0 to 90"),
         ("percent,knee\n0,95\n60,40\n50,30\n100,0\n", "percent_motion", "must increase strictly: sample 3 (50) follows 60"),
         ("percent,knee\n0,NaN\n100,0\n", "csv", "is not a finite number"),
+        // the header's own line, after a comment
+        ("# subject 2\ntime,knee\n0,1\n100,2\n", "csv", "line 2: the header must be `percent`"),
+        // not degrees: 9500° is no knee angle
+        ("percent,knee\n0,9500\n100,0\n", "knee", "sample 1 is 9500°: angles are in degrees, between -180 and 180"),
     ] {
         let e = parse_measured_csv(text).unwrap_err();
         assert_eq!(e.field, field, "{text:?}: {e}");
@@ -515,4 +522,34 @@ fn cli_compare_reports_eq12_per_angle() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(["compare"]).output().unwrap();
     assert!(String::from_utf8(out.stderr).unwrap().contains("`--measured` is required"));
     std::fs::remove_file(&path).ok();
+}
+
+#[test]
+fn cli_a_solve_that_did_not_converge_says_so_and_exits_3() {
+    // a 100 cm, 250 kg patient rising in 0.8 s on 10 segments: the solver spends its 300
+    // iterations (about half a second) without converging
+    let hard = ["--duration-s", "0.8", "--mass-kg", "250", "--height-cm", "100", "--grid", "10"];
+    for cmd in ["simulate", "aid"] {
+        let mut args = vec![cmd, "--json"];
+        args.extend(hard);
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(3), "{cmd}: {}", String::from_utf8_lossy(&out.stderr));
+        let e = String::from_utf8(out.stderr).unwrap();
+        assert!(e.contains("not converged") && e.contains("last iterate"), "{cmd}: {e}");
+        // the numbers are still printed, marked by their status, and finite
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_ne!(v["status"], "converged", "{cmd}");
+        assert_eq!(v["scenario_inputs"]["mass_kg"].as_f64().or(v["scenario"]["mass_kg"].as_f64()), Some(250.0), "{cmd}");
+    }
+    // a converged run exits 0 and records the motion's inputs beside the scenario name
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine"))
+        .args(["aid", "--scenario", "stiff", "--stiffness", "1.5", "--height-cm", "170", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // the named spine, as named (its own stiffness restated), on another patient
+    assert_eq!(v["scenario"], "stiff");
+    assert_eq!(v["scenario_inputs"]["stiffness_factor"].as_f64(), Some(1.5));
+    assert_eq!(v["scenario_inputs"]["height_cm"].as_f64(), Some(170.0));
 }

@@ -71,6 +71,9 @@ fn check_pairs(a: &[f64], b: &[f64]) -> Result<(), InputError> {
     Ok(())
 }
 
+/// The largest measured angle accepted (°): a joint or segment angle beyond ±180° is not one.
+pub const MAX_MEASURED_ANGLE_DEG: f64 = 180.0;
+
 impl MeasuredMotion {
     /// Checks the grid (0 … 100 %, strictly increasing, at least 2 samples), the names and the
     /// lengths; every error names the curve or the sample.
@@ -107,6 +110,13 @@ impl MeasuredMotion {
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
                 return Err(InputError::new(name.clone(), format!("sample {} is not a finite number", i + 1)));
+            }
+            // a joint angle in degrees lies within ±180°; beyond it the column is not degrees
+            if let Some(i) = v.iter().position(|x| x.abs() > MAX_MEASURED_ANGLE_DEG) {
+                return Err(InputError::new(
+                    name.clone(),
+                    format!("sample {} is {}°: angles are in degrees, between -{MAX_MEASURED_ANGLE_DEG} and {MAX_MEASURED_ANGLE_DEG}", i + 1, v[i]),
+                ));
             }
         }
         Ok(())
@@ -169,15 +179,22 @@ pub fn compare(result: &StsResult, measured: &MeasuredMotion) -> Result<Vec<Join
 /// (% motion, 0 … 100), the others any of [`comparable_names`], in degrees; then one row per
 /// sample. Blank lines and lines starting with `#` are skipped. Errors name the line and column.
 pub fn parse_measured_csv(text: &str) -> Result<MeasuredMotion, InputError> {
+    // spreadsheets write "CSV UTF-8" with a byte-order mark first
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((_, header)) = lines.next() else {
+    let Some((header_ln, header)) = lines.next() else {
         return Err(InputError::new("csv", "is empty; expected a header `percent,<angle>,…` and rows"));
     };
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
     if names.first().map(String::as_str) != Some("percent") || names.len() < 2 {
         return Err(InputError::new(
             "csv",
-            format!("line 1: the header must be `percent` then one or more of {}, got `{}`", comparable_names().join(", "), header.trim()),
+            format!(
+                "line {}: the header must be `percent` then one or more of {}, got `{}`",
+                header_ln + 1,
+                comparable_names().join(", "),
+                header.trim()
+            ),
         ));
     }
     let mut percent = Vec::new();
