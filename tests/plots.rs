@@ -516,3 +516,51 @@ fn plot_data_round_trips_through_json() {
     assert_eq!((back.band, back.series.len(), back.series[1].line), (ts.band, 2, LineKind::Dashed));
     assert!(close(&back.series[0].values_deg, &ts.series[0].values_deg));
 }
+
+#[test]
+fn the_time_series_legend_takes_the_corner_the_curves_leave_free() {
+    let p: Vec<f64> = (0..=100).map(f64::from).collect();
+    let series = |values: Vec<f64>| TimeSeries {
+        name: "pelvic tilt".into(),
+        percent_motion: p.clone(),
+        values_deg: values,
+        line: LineKind::Solid,
+        colour: None,
+    };
+    let plot = |values: Vec<f64>| TimeSeriesPlot { series: vec![series(values)], ..TimeSeriesPlot::default() };
+    let ranges = ((0.0, 100.0), (0.0, 40.0));
+    // a motion curve starting high (sitting) and falling: the upper left is taken
+    let falling = plot(p.iter().map(|x| 40.0 - 0.4 * x).collect());
+    assert_eq!(legend_corner(&falling, ranges.0, ranges.1), Corner::UpperRight);
+    // rising: the upper right is taken, the upper left is free
+    let rising = plot(p.iter().map(|x| 0.4 * x).collect());
+    assert_eq!(legend_corner(&rising, ranges.0, ranges.1), Corner::UpperLeft);
+    // a hump across the whole top: a lower corner
+    let hump = plot(p.iter().map(|x| 39.0 - 0.0005 * (x - 50.0).powi(2)).collect());
+    assert_eq!(legend_corner(&hump, ranges.0, ranges.1), Corner::LowerRight);
+}
+
+#[test]
+fn the_legend_avoids_the_marker_and_makes_room_above_curves_that_fill_every_corner() {
+    let p: Vec<f64> = (0..=100).map(f64::from).collect();
+    let curve = |f: &dyn Fn(f64) -> f64| TimeSeries {
+        name: "θ_AID".into(),
+        percent_motion: p.clone(),
+        values_deg: p.iter().map(|x| f(*x)).collect(),
+        line: LineKind::Solid,
+        colour: None,
+    };
+    let ranges = ((0.0, 100.0), (0.0, 40.0));
+    // rising: the upper left is free, but the critical marker sits there
+    let mut marked = TimeSeriesPlot { series: vec![curve(&|x| 0.4 * x)], ..TimeSeriesPlot::default() };
+    marked.highlight = Some(HighlightMarker { percent_motion: 5.0, value_deg: 38.0, label: "critical".into() });
+    assert_ne!(legend_placement(&marked, ranges.0, ranges.1, 0.4, 0.35).0, Corner::UpperLeft);
+    // a flat curve at mid height and one crossing it: every corner holds data, so the range is
+    // raised by the box (30 % of the plot) and the legend goes above the data
+    let full = TimeSeriesPlot { series: vec![curve(&|x| 0.39 * x), curve(&|x| 39.0 - 0.39 * x)], ..TimeSeriesPlot::default() };
+    let (corner, y) = legend_placement(&full, ranges.0, ranges.1, 0.4, 0.3);
+    assert_eq!(corner, Corner::UpperRight);
+    assert!((y.1 - 40.0 / 0.7).abs() < 1e-9 && y.0 == 0.0, "{y:?}");
+    // the box at the raised range's top holds no data point
+    assert_eq!(legend_placement(&full, ranges.0, y, 0.4, 0.3).1, y);
+}

@@ -29,7 +29,8 @@ pub use moment_rotation::{
 };
 pub use stick_figure::{draw_stick_figure, render_svg_stick_figure, BodyPoint, Bone, ChairOutline, StickFigurePlot};
 pub use time_series::{
-    draw_time_series, render_svg_time_series, HighlightMarker, LineKind, ShadedBand, TimeSeries, TimeSeriesPlot,
+    draw_time_series, legend_corner, legend_placement, render_svg_time_series, Corner, HighlightMarker, LineKind,
+    ShadedBand, TimeSeries, TimeSeriesPlot,
 };
 
 use plotters::coord::Shift;
@@ -273,7 +274,7 @@ pub(crate) fn detail_for(area_px: (u32, u32)) -> Detail {
 
 /// Margins and label-area sizes for a view: (margin, x label area, y label area); no label areas
 /// for a minimal view.
-fn frame_sizes(area_px: (u32, u32)) -> (u32, u32, u32) {
+pub(crate) fn frame_sizes(area_px: (u32, u32)) -> (u32, u32, u32) {
     let (w, h) = area_px;
     let margin = (w.min(h) / 40).clamp(2, 12);
     if detail_for(area_px) == Detail::Minimal {

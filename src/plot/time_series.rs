@@ -128,6 +128,25 @@ pub fn draw_time_series<DB: DrawingBackend>(
     let area = titled_area(area, &plot.title)?;
     let (x_range, y_range) = plot.ranges();
     let detail = detail_for(area.dim_in_pixel());
+    // the legend's box as fractions of the plotting area, from its entries and their text
+    let (w_px, h_px) = area.dim_in_pixel();
+    let (margin, x_label, y_label) = frame_sizes((w_px, h_px));
+    let plot_w = w_px.saturating_sub(2 * margin + 12 + y_label).max(1) as f64;
+    let plot_h = h_px.saturating_sub(2 * margin + x_label).max(1) as f64;
+    let labels: Vec<&str> = plot.series.iter().map(|s| s.name.as_str())
+        .chain(plot.band.iter().map(|b| b.label.as_str()))
+        .chain(plot.highlight.iter().map(|h| h.label.as_str()))
+        .collect();
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as f64;
+    // plotters' legend: a row of about the font size plus spacing per entry, a swatch and
+    // padding, set off from the corner by a margin (measured on the page's canvases)
+    let box_w = ((longest * 0.6 * LABEL_PX as f64 + 60.0) / plot_w).clamp(0.1, 0.9);
+    let box_h = ((labels.len() as f64 * (LABEL_PX as f64 + 9.0) + 30.0) / plot_h).clamp(0.1, 0.9);
+    let (corner, y_range) = if detail == Detail::Full && plot.y_range_deg.is_none() {
+        legend_placement(plot, x_range, y_range, box_w, box_h)
+    } else {
+        (Corner::UpperLeft, y_range)
+    };
     let mut chart = framed_chart(&area, x_range, y_range)?;
     chart
         .configure_mesh()
@@ -201,7 +220,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
     if detail == Detail::Full && !plot.series.is_empty() {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(corner.position())
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font(label_style())
@@ -214,4 +233,80 @@ pub fn draw_time_series<DB: DrawingBackend>(
 /// [`draw_time_series`] into an SVG string of `width` × `height` pixels.
 pub fn render_svg_time_series(plot: &TimeSeriesPlot, width: u32, height: u32) -> Result<String, PlotError> {
     render_svg_with(width, height, |area| draw_time_series(area, plot))
+}
+
+/// A corner of the plotting area for the legend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Corner {
+    UpperLeft,
+    UpperRight,
+    LowerRight,
+    LowerLeft,
+}
+
+impl Corner {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+        }
+    }
+}
+
+/// The corner whose box (40 % of the width, 35 % of the height) holds the fewest data points
+/// (see [`legend_placement`]).
+pub fn legend_corner(plot: &TimeSeriesPlot, x_range: (f64, f64), y_range: (f64, f64)) -> Corner {
+    corner_counts(plot, x_range, y_range, 0.4, 0.35).0
+}
+
+/// Where the legend goes, as fractions `box_w`, `box_h` of the plotting area: the corner whose box
+/// covers the fewest data points (the highlighted marker counts as many), the first in the order
+/// upper left, upper right, lower right, lower left on a tie; when every corner covers some, the
+/// y range is raised by the box's height and the legend sits in the upper right above the data.
+/// A fixed corner hid the start of every motion curve, where the sitting values are.
+pub fn legend_placement(
+    plot: &TimeSeriesPlot,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+    box_w: f64,
+    box_h: f64,
+) -> (Corner, (f64, f64)) {
+    let (corner, covered) = corner_counts(plot, x_range, y_range, box_w, box_h);
+    if covered == 0 {
+        return (corner, y_range);
+    }
+    let raised = y_range.0 + (y_range.1 - y_range.0) / (1.0 - box_h.min(0.6));
+    (Corner::UpperRight, (y_range.0, raised))
+}
+
+fn corner_counts(plot: &TimeSeriesPlot, x_range: (f64, f64), y_range: (f64, f64), box_w: f64, box_h: f64) -> (Corner, usize) {
+    let corners = [Corner::UpperLeft, Corner::UpperRight, Corner::LowerRight, Corner::LowerLeft];
+    let (w, h) = (x_range.1 - x_range.0, y_range.1 - y_range.0);
+    let inside = |c: Corner, x: f64, y: f64| {
+        let left = x <= x_range.0 + box_w * w;
+        let right = x >= x_range.1 - box_w * w;
+        let top = y >= y_range.1 - box_h * h;
+        let bottom = y <= y_range.0 + box_h * h;
+        match c {
+            Corner::UpperLeft => left && top,
+            Corner::UpperRight => right && top,
+            Corner::LowerRight => right && bottom,
+            Corner::LowerLeft => left && bottom,
+        }
+    };
+    let count = |c: Corner| {
+        let points = plot.series.iter().flat_map(|s| s.percent_motion.iter().zip(&s.values_deg)).filter(|(x, y)| inside(c, **x, **y)).count();
+        let marker = plot.highlight.iter().filter(|m| inside(c, m.percent_motion, m.value_deg)).count();
+        points + 1000 * marker
+    };
+    let mut best = (corners[0], usize::MAX);
+    for c in corners {
+        let n = count(c);
+        if n < best.1 {
+            best = (c, n);
+        }
+    }
+    best
 }
