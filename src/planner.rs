@@ -105,6 +105,11 @@ impl CupRequest {
     pub fn validate(&self) -> Result<(), InputError> {
         self.implant.to_implant()?;
         self.manual_cup().validate()?;
+        let (lo, hi) = (self.inclination_min_deg, self.inclination_max_deg);
+        if lo.is_finite() && hi.is_finite() && lo > hi {
+            // both ends are in range: the pair is wrong, not the upper end
+            return Err(InputError::new("inclination_range", format!("from ({lo}°) must not be above to ({hi}°)")));
+        }
         self.optimiser_settings().validate().map_err(|e| match e.field.as_str() {
             "inclination_min_deg" | "inclination_max_deg" => e,
             _ => InputError::new("inclination_range", e.to_string()),
@@ -132,6 +137,13 @@ pub struct OrientationResult {
     pub impinges: bool,
     /// θ_AID at every sample (°).
     pub aid_deg: Vec<f64>,
+    /// The minimum on each side of the rim (°, % of motion), `None` where the neck never
+    /// approaches that side: at an optimum the two are balanced, so the overall minimum alone
+    /// would name one side by a hair.
+    pub anterior_min_deg: Option<f64>,
+    pub anterior_percent: Option<f64>,
+    pub posterior_min_deg: Option<f64>,
+    pub posterior_percent: Option<f64>,
 }
 
 impl OrientationResult {
@@ -144,6 +156,10 @@ impl OrientationResult {
             side: t.minimum.side.name().to_string(),
             impinges: t.impinges,
             aid_deg: t.aid_rad.iter().map(|a| a.to_degrees()).collect(),
+            anterior_min_deg: t.anterior_minimum.as_ref().map(|c| c.aid_rad.to_degrees()),
+            anterior_percent: t.anterior_minimum.as_ref().map(|c| c.percent_of_motion),
+            posterior_min_deg: t.posterior_minimum.as_ref().map(|c| c.aid_rad.to_degrees()),
+            posterior_percent: t.posterior_minimum.as_ref().map(|c| c.percent_of_motion),
         }
     }
 }
@@ -307,6 +323,16 @@ mod tests {
         edge.implant.stem_anteversion_deg = STEM_ANTEVERSION_RANGE_DEG.1;
         let e = analyse_cup(&edge, &flexion_motion(95.0)).unwrap();
         assert_eq!(e.stem_alternatives.len(), 1, "only the side inside the stem range");
+        // each side's minimum: the overall one is the smaller; at the max–min optimum the anterior
+        // contact at peak flexion and the posterior one standing are balanced
+        let r = &a.recommended;
+        let (ant, post) = (r.anterior_min_deg.unwrap(), r.posterior_min_deg.unwrap());
+        assert!((ant.min(post) - r.min_aid_deg).abs() < 1e-12, "{ant} {post} {}", r.min_aid_deg);
+        assert!((ant - post).abs() < 0.05, "not balanced: anterior {ant}°, posterior {post}°");
+        assert!((r.anterior_percent.unwrap() - 30.0).abs() < 3.0 && r.posterior_percent.unwrap() > 90.0);
+        // a cup far from the optimum is limited by one side only
+        let m = &a.manual;
+        assert!(m.anterior_min_deg.unwrap() < m.posterior_min_deg.unwrap() - 1.0);
         let deeper = analyse_cup(&req, &flexion_motion(110.0)).unwrap();
         assert!(deeper.recommended.anteversion_deg > a.recommended.anteversion_deg + 3.0);
         assert!(deeper.clinical.min_aid_deg < a.clinical.min_aid_deg);
@@ -325,6 +351,8 @@ mod tests {
         let mut req = CupRequest::default();
         req.inclination_min_deg = 50.0;
         req.inclination_max_deg = 40.0;
+        assert_eq!(analyse_cup(&req, &motion).unwrap_err().field, "inclination_range");
+        req.inclination_max_deg = 95.0;
         assert_eq!(analyse_cup(&req, &motion).unwrap_err().field, "inclination_max_deg");
     }
 }
