@@ -96,7 +96,7 @@ test('an out-of-range value is refused beside its control and the last result is
     await setInput(s.page, '#height_cm', 300);
     await waitResponses(s.page, r + 1);
     const err = await s.page.textContent('#err-height_cm');
-    assert.match(err, /height_cm/);
+    assert.match(err, /^Height \(cm\): /, 'the field is named as its label reads');
     assert.match(err, /100 and 230/);
     assert.match(err, /300/);
     assert.equal(await s.page.isVisible('#err-height_cm'), true);
@@ -116,7 +116,7 @@ test('an out-of-range value is refused beside its control and the last result is
     const r3 = await responses(s.page);
     await setInput(s.page, '#sitting_knee_deg', 130);
     await waitResponses(s.page, r3 + 1);
-    assert.match(await s.page.textContent('#err-sitting_knee_deg'), /sitting_knee_deg.*60 and 120/);
+    assert.match(await s.page.textContent('#err-sitting_knee_deg'), /Seat: knee angle seated \(°\).*60 and 120/);
     const r4 = await responses(s.page);
     await setInput(s.page, '#sitting_knee_deg', 90);
     await waitResponses(s.page, r4 + 1);
@@ -177,7 +177,69 @@ test('exports: JSON, CSV and PNG files are valid; the print view has the plots',
     await s.page.emulateMedia({ media: 'print' });
     assert.equal(await s.page.isVisible('#controls'), false);
     assert.equal(await s.page.isVisible('#plot-aid'), true);
+    // the printout names what it was computed from, as the controls do not print
+    assert.equal(await s.page.isVisible('#print-inputs'), true);
+    assert.match(await s.page.textContent('#print-inputs-text'), /Patient 176 cm, 61.62 kg\. Spine: stiffness ×1, fused levels none\..*head 28 mm/);
+    await s.page.emulateMedia({ media: 'screen' });
+    assert.equal(await s.page.isVisible('#print-inputs'), false);
+    // a refused input does not relabel the exported result: its inputs are the result's own
+    const r = await responses(s.page);
+    await setInput(s.page, '#height_cm', 999);
+    await waitResponses(s.page, r + 1);
+    const kept = JSON.parse((await grab('#export-json')).toString('utf8'));
+    assert.equal(kept.inputs.patient.height_cm, 176);
+    assert.match(await s.page.textContent('#print-inputs-text'), /Patient 176 cm/);
     await screenshot(s.page, 'planner-print');
+  } finally { await s.close(); }
+});
+
+test('a link with a value the page cannot use says so, and keeps saying so after the first result', async () => {
+  const s = await openPage(browser, { hash: '#stiffness_factor=abc&fused=XX-L9,S1-L5' });
+  try {
+    await waitSolves(s.page, 1);
+    const v = await view(s.page);
+    assert.equal(v.simulation.converged, true);
+    // not silently planned as some other spine: named, with the value used instead
+    const stiff = await s.page.textContent('#err-stiffness_factor');
+    assert.match(stiff, /Spinal stiffness: the link's value `abc` is not a number between 1 and 3; the normal spine \(1\.00\) is planned instead/);
+    assert.match(await s.page.textContent('#err-fused'), /XX-L9 is unknown and ignored/);
+    assert.equal(await s.page.isVisible('#err-fused'), true);
+    assert.match(await s.page.textContent('#status'), /link had a value that could not be used/);
+    // the user's next input clears the link's messages
+    const n = await s.page.evaluate(() => window.hipspinePage.solves);
+    await s.page.click('button[data-scenario="stiff"]');
+    await waitSolves(s.page, n + 1);
+    assert.equal(await s.page.isVisible('#err-stiffness_factor'), false);
+    assert.equal(await s.page.isVisible('#err-fused'), false);
+  } finally { await s.close(); }
+});
+
+test('when every orientation impinges the card says there is no safe cup instead of recommending one', async () => {
+  const s = await openPage(browser);
+  try {
+    await waitSolves(s.page, 1);
+    assert.equal(await s.page.isVisible('#rec-warning'), false);
+    assert.match(await s.page.textContent('#category-text'), /^N: normal/);
+    // the optimum balances the two rim contacts: both are named
+    assert.match(await s.page.textContent('#rec-when'), /^anterior at \d+ % and posterior at \d+ % of the motion, balanced \(\d+\.\d° and \d+\.\d°\)$/);
+    let r = await responses(s.page);
+    await setInput(s.page, '#head_diameter_mm', 22);
+    await waitResponses(s.page, r + 1);
+    r = await responses(s.page);
+    await setInput(s.page, '#neck_diameter_mm', 20);
+    await waitResponses(s.page, r + 1);
+    const v = await view(s.page);
+    assert.ok(v.cup.recommended.min_aid_deg <= 0, `expected impingement, got ${v.cup.recommended.min_aid_deg}`);
+    assert.equal(await s.page.isVisible('#rec-warning'), true);
+    assert.match(await s.page.textContent('#rec-warning'), /No cup orientation in the searched range \(inclination 40–45°, anteversion 0–50°\) avoids impingement/);
+    assert.match(await s.page.textContent('#rec-label'), /least-impinging cup.*still impinges/);
+    // a reversed inclination range is the pair's fault, named under the pair
+    r = await responses(s.page);
+    await setInput(s.page, '#inclination_min_deg', 46);
+    await waitResponses(s.page, r + 1);
+    assert.equal(await s.page.isVisible('#err-inclination_range'), true);
+    assert.match(await s.page.textContent('#err-inclination_range'), /from \(46°\) must not be above to \(45°\)/);
+    assert.equal(await s.page.isVisible('#err-inclination_max_deg'), false);
   } finally { await s.close(); }
 });
 

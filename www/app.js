@@ -19,7 +19,7 @@ const PRESETS = {
 };
 
 // State the page tests read (data, not pixels).
-const page = { ready: false, fsu: null, view: null, lastGood: null, stale: false, error: null, solves: 0, timings: [] };
+const page = { ready: false, fsu: null, view: null, lastGood: null, lastGoodRequest: null, stale: false, error: null, solves: 0, timings: [], fragmentErrors: [] };
 window.hipspinePage = page;
 
 // ---------------------------------------------------------------- inputs
@@ -56,8 +56,20 @@ function writeFragment() {
 function readFragment() {
   if (!location.hash || location.hash.length < 2) return;
   const p = new URLSearchParams(location.hash.slice(1));
-  for (const id of [...FIELDS_NUMBER, 'stiffness_factor']) {
+  for (const id of FIELDS_NUMBER) {
     if (p.has(id)) $(id).value = p.get(id); // validated in Rust; a bad value shows its error
+  }
+  // A range slider would silently clamp or replace a bad value: refuse it by name instead.
+  if (p.has('stiffness_factor')) {
+    const raw = p.get('stiffness_factor');
+    const v = Number(raw);
+    const slider = $('stiffness_factor');
+    if (raw.trim() !== '' && Number.isFinite(v) && v >= Number(slider.min) && v <= Number(slider.max)) {
+      slider.value = raw;
+    } else {
+      slider.value = '1';
+      page.fragmentErrors.push(`\`stiffness_factor\`: the link's value \`${raw}\` is not a number between ${slider.min} and ${slider.max}; the normal spine (1.00) is planned instead`);
+    }
   }
   // A link made before the seat was an input was computed with the knee at 100°.
   if (!p.has('sitting_knee_deg')) $('sitting_knee_deg').value = '100';
@@ -66,7 +78,7 @@ function readFragment() {
     const known = [...document.querySelectorAll('input[name=fused]')].map((c) => c.value);
     for (const c of document.querySelectorAll('input[name=fused]')) c.checked = want.includes(c.value);
     const unknown = want.filter((w) => !known.includes(w));
-    if (unknown.length) page.fragmentError = `fused: unknown level ${unknown.join(', ')}, expected one of ${known.join(', ')}`;
+    if (unknown.length) page.fragmentErrors.push(`\`fused\`: the link's level ${unknown.join(', ')} is unknown and ignored; the levels are ${known.join(', ')}`);
   }
 }
 
@@ -100,9 +112,36 @@ function setStatus(text, kind = '') {
   s.className = 'status' + (kind ? ' ' + kind : '');
 }
 
+// A bad value in a link stays named until the user changes an input.
+function showFragmentErrors() {
+  for (const e of page.fragmentErrors) showError(e);
+}
+
 function clearErrors() {
   for (const el of document.querySelectorAll('.error')) { el.textContent = ''; el.hidden = true; }
   for (const el of document.querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
+}
+
+// The label a clinician reads for a field id ("Neck diameter (mm)" for neck_diameter_mm).
+function fieldLabel(id) {
+  const special = { fused: 'Fused levels', stiffness_factor: 'Spinal stiffness', inclination_range: 'Inclination range' };
+  if (special[id]) return special[id];
+  const l = document.querySelector(`label[for="${id}"]`);
+  if (!l) return null;
+  const t = l.textContent.trim();
+  if (id === 'inclination_min_deg') return 'Inclination range from (°)';
+  if (id === 'inclination_max_deg') return 'Inclination range to (°)';
+  return t;
+}
+
+// Rust names fields by their ids and prints an empty field as NaN: say it in the page's words.
+function humanize(message) {
+  return message
+    .replace(/`([a-z_]+)`/g, (all, id) => fieldLabel(id) || all)
+    .replace(/\b([a-z]+(?:_[a-z]+)+)\b/g, (all, id) => { const l = fieldLabel(id); return l ? l.toLowerCase() : all; })
+    .replace(/got NaN\b/g, 'got an empty or non-numeric value')
+    .replace(/\s?\bdeg\b/g, '°')
+    .replace(/([^.\s])\s*$/, '$1.');
 }
 
 // Rust errors read "`field`: message"; show them beside the control that owns the field.
@@ -111,7 +150,7 @@ function showError(message) {
   const field = m ? m[1].replace(/\[\d+\]$/, '').replace(/^fused_levels$/, 'fused') : null;
   const target = field && $('err-' + field);
   if (target) {
-    target.textContent = message;
+    target.textContent = humanize(message);
     target.hidden = false;
     const input = $(field);
     if (input) input.setAttribute('aria-invalid', 'true');
@@ -183,14 +222,16 @@ function onWorkerMessage(msg) {
     if (sim.converged || !page.lastGood) {
       page.solves += 1;
       page.view = msg.view;
-      if (sim.converged) page.lastGood = msg.view;
+      if (sim.converged) { page.lastGood = msg.view; page.lastGoodRequest = inFlight ? inFlight.request : null; }
       page.error = null;
       clearErrors();
+      showFragmentErrors();
       render(msg.view);
     }
     if (sim.converged) {
       page.stale = false;
-      setStatus(`Done: ${sim.reused_motion ? 'cup re-analysed on the same motion' : `solved in ${sim.iterations} iterations, ${sim.solve_ms.toFixed(0)} ms${sim.warm_started ? ' (warm start)' : ''}`}.`);
+      const linkNote = page.fragmentErrors.length ? ' The link had a value that could not be used: see the message under its control.' : '';
+      setStatus(`Done: ${sim.reused_motion ? 'cup re-analysed on the same motion' : `solved in ${sim.iterations} iterations, ${sim.solve_ms.toFixed(0)} ms${sim.warm_started ? ' (warm start)' : ''}`}.${linkNote}`, linkNote ? 'bad' : '');
     } else {
       // A solve that did not converge never replaces a good result: keep the last one, marked stale.
       page.stale = true;
@@ -204,8 +245,9 @@ function onWorkerMessage(msg) {
     page.stale = true;
     page.errorsSeen = (page.errorsSeen || 0) + 1;
     clearErrors();
+    showFragmentErrors();
     const field = showError(msg.message);
-    setStatus((field ? 'Input not accepted: ' : 'Error: ') + msg.message + (page.lastGood ? ' The last good result is kept (marked stale).' : ''), 'bad');
+    setStatus((field ? 'Input not accepted: ' : 'Error: ') + humanize(msg.message) + (page.lastGood ? ' The last good result is kept (marked stale).' : ''), 'bad');
     $('result-card').classList.toggle('stale', !!page.lastGood);
   }
   pump();
@@ -231,6 +273,7 @@ function render(view) {
   mapLayout = drawPlot(wasm_bindgen.draw_aid_map, 'plot-map', view.plots.map);
   drawStick(view, cursor);
   fillCard(view);
+  $('print-inputs-text').textContent = inputsText(view === page.lastGood ? page.lastGoodRequest : null);
 }
 
 function frameIndex(view, percent) {
@@ -258,30 +301,72 @@ function fillCard(view) {
   $('rec-orientation').textContent = `${fmt(r.inclination_deg)}° / ${fmt(r.anteversion_deg)}°`;
   $('rec-aid').textContent = `${fmt(r.min_aid_deg)}°`;
   $('rec-aid').classList.toggle('bad', r.min_aid_deg <= 0);
-  $('rec-when').textContent = `at ${fmt(r.critical_percent, 0)} % of the motion (${r.side})`;
+  // At the optimum the two rim contacts are balanced: name both rather than one by a hair.
+  const balanced = r.anterior_min_deg != null && r.posterior_min_deg != null && Math.abs(r.anterior_min_deg - r.posterior_min_deg) < 0.5;
+  $('rec-when').textContent = balanced
+    ? `anterior at ${fmt(r.anterior_percent, 0)} % and posterior at ${fmt(r.posterior_percent, 0)} % of the motion, balanced (${fmt(r.anterior_min_deg)}° and ${fmt(r.posterior_min_deg)}°)`
+    : `at ${fmt(r.critical_percent, 0)} % of the motion (${r.side})`;
+  const req = page.lastGoodRequest ? page.lastGoodRequest.cup : null;
+  const safe = r.min_aid_deg > 0;
+  $('rec-label').textContent = safe ? 'recommended cup (inclination / anteversion)' : 'least-impinging cup (inclination / anteversion): it still impinges';
+  $('rec-warning').hidden = safe;
+  $('rec-warning').textContent = safe ? '' :
+    `No cup orientation in the searched range (inclination ${req ? `${req.inclination_min_deg}–${req.inclination_max_deg}` : 'as set'}°, anteversion 0–50°) avoids impingement during this motion: ` +
+    `the best one still impinges (minimum AID ${fmt(r.min_aid_deg)}° at ${fmt(r.critical_percent, 0)} %). Check the implant (a larger head or a thinner neck gives more clearance) and the inclination range.`;
+  const notes = [];
+  if (c.recommended_at_bound) notes.push('The recommended anteversion sits on the edge of its search range (0–50°): the best cup may lie beyond it; check the implant inputs.');
+  if (req && Math.abs(r.inclination_deg - req.inclination_max_deg) < 0.05 && req.inclination_max_deg > req.inclination_min_deg) {
+    notes.push(`The inclination is the top of the range you allow (${req.inclination_max_deg}°): in this sagittal motion a more inclined cup leaves more clearance, so the optimiser takes the highest inclination allowed.`);
+  }
+  $('rec-notes').replaceChildren(...notes.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
   $('category').textContent = view.category.label;
+  $('category-text').textContent = describeCategory(view.category);
   const cl = c.clinical;
   $('fact-clinical').textContent = `Clinical recommendation 42°/23° (Vigdorchik): minimum AID ${fmt(cl.min_aid_deg)}° at ${fmt(cl.critical_percent, 0)} % (${cl.side})` +
-    (cl.min_aid_deg < r.min_aid_deg ? `, ${fmt(r.min_aid_deg - cl.min_aid_deg)}° less than the recommendation.` : '.');
+    (cl.min_aid_deg < r.min_aid_deg ? `, ${fmt(Number(fmt(r.min_aid_deg)) - Number(fmt(cl.min_aid_deg)))}° less than the recommendation.` : '.');
   $('fact-clinical').className = cl.min_aid_deg <= 0 ? 'bad' : '';
   const m = c.manual;
   $('fact-manual').textContent = `Manual ${fmt(m.inclination_deg)}°/${fmt(m.anteversion_deg)}°: minimum AID ${fmt(m.min_aid_deg)}° at ${fmt(m.critical_percent, 0)} % (${m.side})${m.impinges ? ': IMPINGES' : ''}.`;
   $('fact-manual').className = m.impinges ? 'bad' : '';
   const lw = c.lewinnek;
   $('fact-lewinnek').textContent = lw.impinging > 0
-    ? `Lewinnek zone: ${lw.impinging} of ${lw.orientations} orientations impinge during this motion (worst ${fmt(lw.worst_inclination_deg, 0)}°/${fmt(lw.worst_anteversion_deg, 0)}°, ${fmt(lw.worst_min_aid_deg)}°).`
+    ? `Lewinnek zone: ${lw.impinging} of ${lw.orientations} orientations ${lw.impinging === 1 ? 'impinges' : 'impinge'} during this motion (worst ${fmt(lw.worst_inclination_deg, 0)}°/${fmt(lw.worst_anteversion_deg, 0)}°, ${fmt(lw.worst_min_aid_deg)}°).`
     : `Lewinnek zone: no orientation impinges; the worst (${fmt(lw.worst_inclination_deg, 0)}°/${fmt(lw.worst_anteversion_deg, 0)}°) keeps ${fmt(lw.worst_min_aid_deg)}°.`;
   $('fact-lewinnek').className = lw.impinging > 0 ? 'bad' : '';
-  $('fact-two-angle').textContent = `Two-angle optimum (inclination 30–50°): ${fmt(c.two_angle.inclination_deg)}°/${fmt(c.two_angle.anteversion_deg)}°, minimum AID ${fmt(c.two_angle.min_aid_deg)}°` +
-    (c.recommended_at_bound ? '. The recommended anteversion sits on its search bound.' : '.');
+  $('fact-two-angle').textContent = `Two-angle optimum (inclination 30–50°, anteversion 0–50°): ${fmt(c.two_angle.inclination_deg)}°/${fmt(c.two_angle.anteversion_deg)}°, minimum AID ${fmt(c.two_angle.min_aid_deg)}°.`;
   const stem = Number($('stem_anteversion_deg').value);
   $('fact-stem').textContent = `The femoral stem matters: with a stem anteversion of ${c.stem_alternatives.map((a) =>
     `${fmt(a.stem_anteversion_deg, 0)}° the recommended anteversion would be ${fmt(a.recommended_anteversion_deg)}°`).join(', with ')}` +
     ` (${fmt(stem, 0)}° entered, under Implant).`;
   const s = view.simulation;
   $('fact-motion').textContent = `Motion: peak hip flexion ${fmt(s.peak_hip_flexion_deg)}°, ΔSS ${fmt(s.delta_ss_deg)}°, ΔLL ${fmt(s.delta_ll_deg)}° (standing − sitting).`;
-  $('fact-solver').textContent = `Solver: ${s.status}${s.nlp_tolerance == null ? '' : ` to a tolerance of ${s.nlp_tolerance.toExponential(0)}`}, ${s.iterations} iterations, ${fmt(s.solve_ms, 0)} ms on ${s.segments} collocation segments.`;
+  const took = s.reused_motion ? 'the motion reused from the last solve (only the cup inputs changed)' : `${s.iterations} iterations, ${fmt(s.solve_ms, 0)} ms`;
+  $('fact-solver').textContent = `Solver: ${s.status}${s.nlp_tolerance == null ? '' : ` to a tolerance of ${s.nlp_tolerance.toExponential(0)}`}, ${took}, on ${s.segments} collocation segments.`;
   $('fact-solver').className = s.converged ? '' : 'bad';
+}
+
+// Fig. 14's codes in words.
+function describeCategory(cat) {
+  const parts = [];
+  if (cat.fusion) {
+    const n = cat.fused_level_count;
+    parts.push(`${cat.label.startsWith('S_F1') ? 'S_F1' : 'S_F3'}: spinal fusion of ${n} level${n === 1 ? '' : 's'} (${n + 1} vertebrae; S_F1 joins two, S_F3 three or more), sacrum ${cat.sacrum_engaged ? 'included' : 'not included'}`);
+  }
+  if (cat.anatomically_stiff) parts.push('S_A: stiff spine (raised stiffness, or standing − sitting sacral slope change ΔSS below 10°)');
+  if (!parts.length) parts.push('N: normal spinal stiffness and mobility');
+  return parts.join('; ') + '.';
+}
+
+// What the plan was computed from, for the printed report (the controls do not print).
+function inputsText(req) {
+  if (!req) return '—';
+  const im = req.cup.implant;
+  const fused = req.spine.fused.length ? req.spine.fused.join(', ') : 'none';
+  return `Patient ${req.patient.height_cm} cm, ${req.patient.mass_kg} kg. Spine: stiffness ×${req.spine.stiffness_factor}, fused levels ${fused}. ` +
+    `Motion: ${req.motion.duration_s} s, seat knee ${req.motion.sitting_knee_deg}°, ${req.motion.segments} segments. ` +
+    `Implant: head ${im.head_diameter_mm} mm, neck ${im.neck_diameter_mm} mm, cup opening ${im.cup_opening_deg}°, neck–shaft ${im.neck_shaft_angle_deg}°, ` +
+    `stem anteversion ${im.stem_anteversion_deg}°, flexion ${im.stem_flexion_deg}°, adduction ${im.stem_adduction_deg}°. ` +
+    `Cup: inclination range ${req.cup.inclination_min_deg}–${req.cup.inclination_max_deg}°, manual ${req.cup.cup_inclination_deg}°/${req.cup.cup_anteversion_deg}°.`;
 }
 
 function drawSpineUnit() {
@@ -327,7 +412,8 @@ function download(name, blob) {
 
 function exportJson() {
   if (!page.lastGood) return;
-  const out = { inputs: readRequest(), simulation: page.lastGood.simulation, cup: page.lastGood.cup, category: page.lastGood.category };
+  // the inputs the shown result was computed from, not the fields as they stand (one may be refused)
+  const out = { inputs: page.lastGoodRequest, simulation: page.lastGood.simulation, cup: page.lastGood.cup, category: page.lastGood.category };
   download('hipspine-plan.json', new Blob([JSON.stringify(out, null, 2)], { type: 'application/json' }));
 }
 
@@ -346,6 +432,7 @@ function exportPng() {
 
 let drawnStiffness = null;
 function onInputsChanged() {
+  page.fragmentErrors = [];
   requestSolve(readRequest()); // first: the worker starts while this thread updates the rest
   markPreset();
   writeFragment();
@@ -409,7 +496,7 @@ async function main() {
   drawSpineUnit();
   page.ready = true; // the page is usable; page.solves counts the plans drawn
   setStatus('Solving the sit-to-stand…');
-  if (page.fragmentError) { showError('`fused`: ' + page.fragmentError.replace(/^fused: /, '')); }
+  showFragmentErrors();
   requestSolve(readRequest());
 }
 
