@@ -553,6 +553,11 @@ fn cli_options_given_twice_without_a_value_or_unknown_are_refused_by_name() {
         (vec!["aid", "--inclination"], "`--inclination` needs a value"),
         (vec!["aid", "--inclination", "--json"], "`--inclination` needs a value"),
         (vec!["compare", "--measured"], "`--measured` needs a value"),
+        // accepted and ignored before
+        (vec!["convergence", "--grid", "30"], "`--grid` is not an option of convergence"),
+        (vec!["bench", "--detail", "--json"], "`--detail` prints text reports"),
+        // the pair is wrong, not the upper end
+        (vec!["optimize-cup", "--inclination-range", "45,40"], "`--inclination-range` is `LO,HI` with LO ≤ HI, got 45,40"),
     ] {
         let out = hipspine(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?} must fail as bad input");
@@ -563,6 +568,16 @@ fn cli_options_given_twice_without_a_value_or_unknown_are_refused_by_name() {
     // a negative value is a value, not an option
     let out = hipspine(&["optimize-cup", "--stem-anteversion", "-5", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // a fractional Lewinnek step labels its grid with the decimal (two columns read "6" before)
+    // and its JSON grid is as the step made it (30, not 29.999999999999996)
+    let out = hipspine(&["lewinnek", "--step", "0.7"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let header = text.lines().find(|l| l.contains("inc \\ ant")).unwrap();
+    assert!(header.contains(" 5.7 ") && header.contains(" 6.4 "), "{header}");
+    let out = hipspine(&["lewinnek", "--step", "0.7", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["inclination_deg"][0].as_f64(), Some(30.0));
+    assert_eq!(v["anteversion_deg"][1].as_f64(), Some(5.7));
 }
 
 #[test]

@@ -230,6 +230,10 @@ test('when every orientation impinges the card says there is no safe cup instead
     await waitResponses(s.page, r + 1);
     const v = await view(s.page);
     assert.ok(v.cup.recommended.min_aid_deg <= 0, `expected impingement, got ${v.cup.recommended.min_aid_deg}`);
+    // an implant change re-analyses the same motion: no solve time to report
+    assert.match(await s.page.textContent('#fact-solver'), /the motion reused from the last solve/);
+    // the optimiser takes the top of the allowed inclination, and says why
+    assert.match(await s.page.textContent('#rec-notes'), /top of the range you allow \(45°\)/);
     assert.equal(await s.page.isVisible('#rec-warning'), true);
     assert.match(await s.page.textContent('#rec-warning'), /No cup orientation in the searched range \(inclination 40–45°, anteversion 0–50°\) avoids impingement/);
     assert.match(await s.page.textContent('#rec-label'), /least-impinging cup.*still impinges/);
