@@ -31,7 +31,7 @@ use crate::collocation::{
 use crate::error::InputError;
 use crate::model::anthropometry::{FUSED_HALF_RANGE_DEG, JOINT_RANGE_DEG};
 use crate::model::{forward_dynamics, kinematics, Model, FIRST_LUMBAR_JOINT, JOINT_NAMES, N_JOINTS};
-use crate::nlp::{SolverOptions, SolverStatus};
+use crate::nlp::{IterationInfo, SolverOptions, SolverStatus};
 use crate::spine::{bisect, LumbarLevel, SpineCondition};
 use problem::*;
 
@@ -526,7 +526,7 @@ impl SitToStand {
                 spent += near_ocp.iterations;
                 if near_ocp.status == SolverStatus::Solved && spent < budget {
                     problem.options.nlp.max_iterations = (budget - spent).min(COLD_ATTEMPT_ITERATIONS);
-                    let mut ocp = self.warm_across_grids(&problem, &near_ocp)?;
+                    let mut ocp = self.run(&problem, Some(&near_ocp))?;
                     attempts.push(SolveAttempt::of("continuation", &problem, &ocp));
                     spent += ocp.iterations;
                     if ocp.status == SolverStatus::Solved {
@@ -558,31 +558,25 @@ impl SitToStand {
         self.run_with(problem, warm, false)
     }
 
-    /// One NLP run with the progress callback. With `watch_stalls` it stops early when the line
+    /// One NLP run with the progress callback: cold, or warm from `warm` on the same grid
+    /// (primal–dual) or on another (interpolated as the guess), so the page's iteration counter
+    /// also runs through a grid continuation. With `watch_stalls` it stops early when the line
     /// search stalls: [`STALL_STEPS`] outer iterations in a row with a step below [`STALL_STEP`]
     /// (status `UserStop`).
     fn run_with(&mut self, problem: &OcpProblem<StsFunctions>, warm: Option<&OcpSolution>, watch_stalls: bool) -> Result<OcpSolution, InputError> {
         let progress = &mut self.progress;
         let mut small = 0usize;
-        self.solver.solve_with_callback(problem, warm, &mut |info| {
+        let mut callback = |info: &IterationInfo| {
             if let Some(p) = progress.as_mut() {
                 p(info.iteration);
             }
             small = if info.iteration >= STALL_ARMED_FROM && info.step < STALL_STEP { small + 1 } else { 0 };
             !watch_stalls || small < STALL_STEPS
-        })
-    }
-
-    /// A warm start from a solution on another grid (interpolated as the guess), with the
-    /// progress callback, so the page's iteration counter runs through a grid continuation too.
-    fn warm_across_grids(&mut self, problem: &OcpProblem<StsFunctions>, previous: &OcpSolution) -> Result<OcpSolution, InputError> {
-        let progress = &mut self.progress;
-        self.solver.solve_warm_with_callback(problem, previous, &mut |info| {
-            if let Some(p) = progress.as_mut() {
-                p(info.iteration);
-            }
-            true
-        })
+        };
+        match warm {
+            Some(previous) => self.solver.solve_warm_with_callback(problem, previous, &mut callback),
+            None => self.solver.solve_with_callback(problem, None, &mut callback),
+        }
     }
 
     /// Warm solve from a neighbouring scenario's solution (the slider case). Same fused levels
@@ -598,11 +592,7 @@ impl SitToStand {
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
             && (previous.problem.bounds.final_time.upper - problem.bounds.final_time.upper).abs() < 1e-12;
         let ocp = if same_structure {
-            if previous.ocp.segments == problem.options.segments && previous.ocp.method == problem.options.method {
-                self.run(&problem, Some(&previous.ocp))?
-            } else {
-                self.warm_across_grids(&problem, &previous.ocp)?
-            }
+            self.run(&problem, Some(&previous.ocp))?
         } else {
             // carry the joint motion over (rescaled in time), rebuild the fused-angle rows
             let g = previous.ocp.as_guess(2 * problem.options.method.n_points(problem.options.segments));
