@@ -531,13 +531,13 @@ fn the_time_series_legend_takes_the_corner_the_curves_leave_free() {
     let ranges = ((0.0, 100.0), (0.0, 40.0));
     // a motion curve starting high (sitting) and falling: the upper left is taken
     let falling = plot(p.iter().map(|x| 40.0 - 0.4 * x).collect());
-    assert_eq!(legend_corner(&falling, ranges.0, ranges.1), Corner::UpperRight);
+    assert_eq!(legend_placement(&falling, ranges.0, ranges.1, 0.4, 0.35).0, Corner::UpperRight);
     // rising: the upper right is taken, the upper left is free
     let rising = plot(p.iter().map(|x| 0.4 * x).collect());
-    assert_eq!(legend_corner(&rising, ranges.0, ranges.1), Corner::UpperLeft);
+    assert_eq!(legend_placement(&rising, ranges.0, ranges.1, 0.4, 0.35).0, Corner::UpperLeft);
     // a hump across the whole top: a lower corner
     let hump = plot(p.iter().map(|x| 39.0 - 0.0005 * (x - 50.0).powi(2)).collect());
-    assert_eq!(legend_corner(&hump, ranges.0, ranges.1), Corner::LowerRight);
+    assert_eq!(legend_placement(&hump, ranges.0, ranges.1, 0.4, 0.35).0, Corner::LowerRight);
 }
 
 #[test]

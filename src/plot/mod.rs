@@ -29,8 +29,8 @@ pub use moment_rotation::{
 };
 pub use stick_figure::{draw_stick_figure, render_svg_stick_figure, BodyPoint, Bone, ChairOutline, StickFigurePlot};
 pub use time_series::{
-    draw_time_series, legend_corner, legend_placement, render_svg_time_series, Corner, HighlightMarker, LineKind,
-    ShadedBand, TimeSeries, TimeSeriesPlot,
+    draw_time_series, legend_placement, render_svg_time_series, Corner, HighlightMarker, LineKind, ShadedBand,
+    TimeSeries, TimeSeriesPlot,
 };
 
 use plotters::coord::Shift;
@@ -274,7 +274,7 @@ pub(crate) fn detail_for(area_px: (u32, u32)) -> Detail {
 
 /// Margins and label-area sizes for a view: (margin, x label area, y label area); no label areas
 /// for a minimal view.
-pub(crate) fn frame_sizes(area_px: (u32, u32)) -> (u32, u32, u32) {
+fn frame_sizes(area_px: (u32, u32)) -> (u32, u32, u32) {
     let (w, h) = area_px;
     let margin = (w.min(h) / 40).clamp(2, 12);
     if detail_for(area_px) == Detail::Minimal {
@@ -287,6 +287,15 @@ pub(crate) fn frame_sizes(area_px: (u32, u32)) -> (u32, u32, u32) {
 
 /// The chart frame every view uses: margins and label areas scaled to the area, room on the right
 /// for the last x tick label (centred on the edge), linear axes over `x` and `y`.
+/// Extra margin on the right of a framed chart (px): room for the last x tick label.
+const RIGHT_EXTRA_PX: u32 = 12;
+
+/// The size (px) of the plotting rectangle [`framed_chart`] leaves on an area of `area_px`.
+pub(crate) fn plotting_size(area_px: (u32, u32)) -> (u32, u32) {
+    let (margin, x_label, y_label) = frame_sizes(area_px);
+    (area_px.0.saturating_sub(2 * margin + RIGHT_EXTRA_PX + y_label), area_px.1.saturating_sub(2 * margin + x_label))
+}
+
 pub(crate) fn framed_chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     x: (f64, f64),
@@ -295,7 +304,7 @@ pub(crate) fn framed_chart<'a, DB: DrawingBackend>(
     let (margin, x_label, y_label) = frame_sizes(area.dim_in_pixel());
     Ok(ChartBuilder::on(area)
         .margin(margin)
-        .margin_right(margin + 12)
+        .margin_right(margin + RIGHT_EXTRA_PX)
         .x_label_area_size(x_label)
         .y_label_area_size(y_label)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)?)

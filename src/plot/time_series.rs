@@ -129,10 +129,8 @@ pub fn draw_time_series<DB: DrawingBackend>(
     let (x_range, y_range) = plot.ranges();
     let detail = detail_for(area.dim_in_pixel());
     // the legend's box as fractions of the plotting area, from its entries and their text
-    let (w_px, h_px) = area.dim_in_pixel();
-    let (margin, x_label, y_label) = frame_sizes((w_px, h_px));
-    let plot_w = w_px.saturating_sub(2 * margin + 12 + y_label).max(1) as f64;
-    let plot_h = h_px.saturating_sub(2 * margin + x_label).max(1) as f64;
+    let (plot_w, plot_h) = plotting_size(area.dim_in_pixel());
+    let (plot_w, plot_h) = (plot_w.max(1) as f64, plot_h.max(1) as f64);
     let labels: Vec<&str> = plot.series.iter().map(|s| s.name.as_str())
         .chain(plot.band.iter().map(|b| b.label.as_str()))
         .chain(plot.highlight.iter().map(|h| h.label.as_str()))
@@ -253,12 +251,6 @@ impl Corner {
             Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
         }
     }
-}
-
-/// The corner whose box (40 % of the width, 35 % of the height) holds the fewest data points
-/// (see [`legend_placement`]).
-pub fn legend_corner(plot: &TimeSeriesPlot, x_range: (f64, f64), y_range: (f64, f64)) -> Corner {
-    corner_counts(plot, x_range, y_range, 0.4, 0.35).0
 }
 
 /// Where the legend goes, as fractions `box_w`, `box_h` of the plotting area: the corner whose box
