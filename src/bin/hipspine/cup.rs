@@ -204,9 +204,10 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
     let settings = settings_from_args(&args)?;
     args.finish()?;
     let t = hipspine::table10::reproduce(&settings, &implant, grid).map_err(|e| e.to_string())?;
-    let unconverged: Vec<&str> = t.rows.iter().filter(|r| r.status != "converged").map(|r| r.scenario.as_str()).collect();
+    let mut unconverged: Vec<&str> = Vec::new();
     for r in t.rows.iter().filter(|r| r.status != "converged") {
         crate::not_converged(&format!("the sit-to-stand solve of `{}`", r.scenario), &r.status);
+        unconverged.push(&r.scenario);
     }
     if as_json {
         return json(&t.rows);

@@ -47,11 +47,9 @@ pub fn scenario_from_args(args: &Args) -> Result<Scenario, String> {
     s.segments = args.integer("grid", s.segments, 8, 200)?;
     // another spine than the named one is no longer that scenario (the patient, duration and
     // grid are recorded beside the name: `motion_line`, and the JSON's `scenario_inputs`)
-    let mut named_fused = named.fused_levels.clone();
-    let mut fused = s.fused_levels.clone();
-    named_fused.sort_by_key(|l| l.name());
-    fused.sort_by_key(|l| l.name());
-    if s.stiffness_factor != named.stiffness_factor || fused != named_fused {
+    // (a level listed twice is refused above, so equal lengths and containment are set equality)
+    let same_fused = s.fused_levels.len() == named.fused_levels.len() && s.fused_levels.iter().all(|l| named.fused_levels.contains(l));
+    if s.stiffness_factor != named.stiffness_factor || !same_fused {
         s.name = "custom".into();
     }
     s.validate().map_err(|e| e.to_string())?;
