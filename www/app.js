@@ -112,26 +112,23 @@ function setStatus(text, kind = '') {
   s.className = 'status' + (kind ? ' ' + kind : '');
 }
 
-// A bad value in a link stays named until the user changes an input.
-function showFragmentErrors() {
-  for (const e of page.fragmentErrors) showError(e);
-}
-
+// Clears the messages of the last request; a bad value in a link stays named until the user
+// changes an input.
 function clearErrors() {
   for (const el of document.querySelectorAll('.error')) { el.textContent = ''; el.hidden = true; }
   for (const el of document.querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
+  for (const e of page.fragmentErrors) showError(e);
 }
 
 // The label a clinician reads for a field id ("Neck diameter (mm)" for neck_diameter_mm).
 function fieldLabel(id) {
-  const special = { fused: 'Fused levels', stiffness_factor: 'Spinal stiffness', inclination_range: 'Inclination range' };
+  const special = {
+    fused: 'Fused levels', stiffness_factor: 'Spinal stiffness', inclination_range: 'Inclination range',
+    inclination_min_deg: 'Inclination range from (°)', inclination_max_deg: 'Inclination range to (°)',
+  };
   if (special[id]) return special[id];
   const l = document.querySelector(`label[for="${id}"]`);
-  if (!l) return null;
-  const t = l.textContent.trim();
-  if (id === 'inclination_min_deg') return 'Inclination range from (°)';
-  if (id === 'inclination_max_deg') return 'Inclination range to (°)';
-  return t;
+  return l ? l.textContent.trim() : null;
 }
 
 // Rust names fields by their ids and prints an empty field as NaN: say it in the page's words.
@@ -225,7 +222,6 @@ function onWorkerMessage(msg) {
       if (sim.converged) { page.lastGood = msg.view; page.lastGoodRequest = inFlight ? inFlight.request : null; }
       page.error = null;
       clearErrors();
-      showFragmentErrors();
       render(msg.view);
     }
     if (sim.converged) {
@@ -245,7 +241,6 @@ function onWorkerMessage(msg) {
     page.stale = true;
     page.errorsSeen = (page.errorsSeen || 0) + 1;
     clearErrors();
-    showFragmentErrors();
     const field = showError(msg.message);
     setStatus((field ? 'Input not accepted: ' : 'Error: ') + humanize(msg.message) + (page.lastGood ? ' The last good result is kept (marked stale).' : ''), 'bad');
     $('result-card').classList.toggle('stale', !!page.lastGood);
@@ -496,7 +491,7 @@ async function main() {
   drawSpineUnit();
   page.ready = true; // the page is usable; page.solves counts the plans drawn
   setStatus('Solving the sit-to-stand…');
-  showFragmentErrors();
+  clearErrors(); // names the link's unusable values, if any
   requestSolve(readRequest());
 }
 
