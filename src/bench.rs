@@ -116,6 +116,20 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
             sink += crate::implant::robust_cup(&implant, &motion, &error, &OptimiserSettings::default(), 5.0).map(|r| r.risk.probability).unwrap_or(0.0);
         });
         out.push(Timing { name: "robust cup (min P), freehand".into(), median_ms: robust, note: String::new() });
+        // what the page's worker computes per placement request (placement_view without the
+        // plot copy): the map's field, then the analysis on the same engine (the robust search
+        // takes the field from the map), for each preset
+        for technique in [crate::implant::Technique::Freehand, crate::implant::Technique::Robotic] {
+            let request = crate::implant::PlacementRequest::preset(technique);
+            let manual = crate::implant::CupOrientation::from_degrees(42.0, 23.0);
+            let view = time_reps(now, 5, 1, || {
+                let Ok(mut engine) = crate::implant::RiskEngine::new(&implant, &motion, &request.error) else { return };
+                let p = engine.probability_map(&incs, &ants);
+                let a = crate::implant::uncertainty::analyse_placement_with(&mut engine, &implant, &motion, &OptimiserSettings::default(), Some(&manual), &request);
+                sink += p[0] + a.map(|a| a.robust.impingement_probability).unwrap_or(0.0);
+            });
+            out.push(Timing { name: format!("placement redraw (P map + robust cup + analysis), {}", technique.name()), median_ms: view, note: String::new() });
+        }
     }
     // a small cohort through `radiograph::batch` (fit, warm-started motions, cup): patients/s
     {

@@ -4,8 +4,8 @@
 //! (the page asks for it once the plan is drawn), from the motion and the map of that plan.
 
 use crate::error::InputError;
-use crate::implant::uncertainty::{analyse_placement, risk_sentence, PlacementAnalysis, PlacementRequest};
-use crate::implant::{probability_map, CupOrientation, HipMotion, Implant, OptimiserSettings};
+use crate::implant::uncertainty::{analyse_placement_with, risk_sentence, PlacementAnalysis, PlacementRequest};
+use crate::implant::{CupOrientation, HipMotion, Implant, OptimiserSettings, RiskEngine};
 use crate::plot::{AidMapPlot, CupOrientation as PlotCup, ProbabilityContours, DEFAULT_PROBABILITY_LEVELS};
 
 /// The placement panel: numbers, words and the map to draw.
@@ -30,9 +30,12 @@ pub fn placement_view(
     map: &AidMapPlot,
     request: &PlacementRequest,
 ) -> Result<PlacementView, InputError> {
-    let analysis = analyse_placement(implant, motion, settings, Some(manual), request)?;
+    request.validate()?;
+    // one engine: the map's lines serve the robust search and the reported risks
+    let mut engine = RiskEngine::new(implant, motion, &request.error)?;
     let rad = |v: &[f64]| v.iter().map(|d| d.to_radians()).collect::<Vec<f64>>();
-    let probability = probability_map(implant, motion, &request.error, &rad(&map.inclination_deg), &rad(&map.anteversion_deg))?;
+    let probability = engine.probability_map(&rad(&map.inclination_deg), &rad(&map.anteversion_deg));
+    let analysis = analyse_placement_with(&mut engine, implant, motion, settings, Some(manual), request)?;
     let mut plot = map.clone();
     plot.probability = Some(ProbabilityContours {
         label: request.technique.name().to_string(),

@@ -150,6 +150,7 @@ impl Planner {
         let request: crate::planner::PlanRequest = from_js(request, "request")?;
         let placement: crate::implant::PlacementRequest = from_js(placement, "placement")?;
         let map: crate::plot::AidMapPlot = from_js(map, "map")?;
+        crate::planner::schema::InputSchema::current().placement.check(&placement).map_err(err)?;
         placement.validate().map_err(err)?;
         let motion = self.session.last_motion().ok_or_else(|| JsError::new("`placement`: plan a motion first"))?;
         let implant = request.cup.implant.to_implant().map_err(err)?;
@@ -164,12 +165,6 @@ impl Planner {
         .map_err(err)?;
         to_js(&view)
     }
-}
-
-/// The placement techniques, their presets and every field's range (`PlacementInputs`).
-#[wasm_bindgen]
-pub fn placement_inputs() -> Result<JsValue, JsError> {
-    to_js(&crate::implant::placement::placement_inputs())
 }
 
 impl Default for Planner {
@@ -205,4 +200,14 @@ impl Planner {
 pub fn table10_rows() -> Result<JsValue, JsError> {
     let t = crate::table10::reproduce(&crate::sts::StsSettings::default(), &crate::implant::Implant::default(), None).map_err(err)?;
     to_js(&t.rows)
+}
+
+/// The placement analysis' reproducibility probe (`implant::risk::reproducibility_probe`) computed
+/// in this wasm instance, one `name hexbits` line per number, as tests/data/placement_bits.txt
+/// holds the native ones. Only in a build with the `test-exports` feature.
+#[cfg(feature = "test-exports")]
+#[wasm_bindgen]
+pub fn placement_probe() -> Result<String, JsError> {
+    let probe = crate::implant::risk::reproducibility_probe().map_err(err)?;
+    Ok(probe.iter().map(|(k, v)| format!("{k} {:016x}\n", v.to_bits())).collect())
 }

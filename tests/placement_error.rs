@@ -168,38 +168,59 @@ fn small_sd_approaches_the_nominal_margin() {
     assert!(r.probability < 1e-12 && nominal > 0.0);
 }
 
+/// The robust cup minimises P(impingement), so it can never be riskier than Eq. (11)'s cup under
+/// the same error: strictly (no tolerance), for several motions, stems, boxes and techniques
+/// (presets, a biased freehand, a correlated custom error). On a tie with the nominal cup it
+/// keeps at least the nominal margin.
 #[test]
-fn robust_optimum_risks_no_more_than_the_nominal_one() {
-    let implant = Implant::default();
-    let m = motion(100.0, -10.0);
-    let settings = OptimiserSettings::default();
-    let rec = optimise_cup(&implant, &m, &settings).unwrap();
-    for t in [Technique::Freehand, Technique::Navigation, Technique::Robotic] {
-        let e = t.preset();
-        let robust = robust_cup(&implant, &m, &e, &settings, 5.0).unwrap();
-        let nominal = placement_risk(&implant, &m, &rec.cup, &e, 5.0).unwrap();
-        println!(
-            "{}: nominal {:.2}/{:.2} P {:.4}; robust {:.2}/{:.2} P {:.4} (margin {:.2}°, {} evaluations)",
-            t.name(),
-            rec.cup.inclination_deg(),
-            rec.cup.anteversion_deg(),
-            nominal.probability,
-            robust.cup.inclination_deg(),
-            robust.cup.anteversion_deg(),
-            robust.risk.probability,
-            robust.risk.margin_rad.to_degrees(),
-            robust.evaluations
-        );
-        assert!(robust.risk.probability <= nominal.probability + ROBUST_TIE_PROBABILITY, "{}", t.name());
-        if (robust.risk.probability - nominal.probability).abs() <= ROBUST_TIE_PROBABILITY {
-            assert!(robust.risk.margin_rad >= nominal.margin_rad - 1e-6, "{}: a tie must be won on the margin", t.name());
+fn robust_cup_never_risks_more_than_the_nominal_one() {
+    let scenarios: Vec<(&str, Implant, HipMotion, OptimiserSettings)> = vec![
+        ("peak 100, stem 15", Implant::default(), motion(100.0, -10.0), OptimiserSettings::default()),
+        ("peak 115, stem 15", Implant::default(), motion(115.0, -5.0), OptimiserSettings::default()),
+        ("peak 90, stem 5", Implant { stem_anteversion_rad: 5f64.to_radians(), ..Implant::default() }, motion(90.0, -15.0), OptimiserSettings::default()),
+        ("peak 105, stem 25, box 38.5-46", Implant { stem_anteversion_rad: 25f64.to_radians(), ..Implant::default() }, motion(105.0, -10.0), OptimiserSettings::with_inclination_range_deg(38.5, 46.0)),
+        ("peak 125, two-angle box", Implant::default(), motion(125.0, 0.0), OptimiserSettings::two_angle_clinical_box()),
+    ];
+    let errors: Vec<(&str, PlacementError)> = vec![
+        ("freehand", Technique::Freehand.preset()),
+        ("navigation", Technique::Navigation.preset()),
+        ("robotic", Technique::Robotic.preset()),
+        ("freehand, study bias", PlacementError { bias_inclination_deg: -1.7, bias_anteversion_deg: 7.8, ..Technique::Freehand.preset() }),
+        ("custom correlated", custom(5.0, 7.0, 0.0, 0.0, 0.4, 4.0)),
+    ];
+    let mut strictly_better = 0;
+    for (sname, implant, m, settings) in &scenarios {
+        let rec = optimise_cup(implant, m, settings).unwrap();
+        for (ename, e) in &errors {
+            let robust = robust_cup(implant, m, e, settings, 5.0).unwrap();
+            let nominal = placement_risk(implant, m, &rec.cup, e, 5.0).unwrap();
+            println!(
+                "{sname}, {ename}: nominal {:.2}/{:.2} P {:.6} margin {:.3}°; robust {:.0}/{:.0} P {:.6} margin {:.3}°",
+                rec.cup.inclination_deg(),
+                rec.cup.anteversion_deg(),
+                nominal.probability,
+                nominal.margin_rad.to_degrees(),
+                robust.cup.inclination_deg(),
+                robust.cup.anteversion_deg(),
+                robust.risk.probability,
+                robust.risk.margin_rad.to_degrees()
+            );
+            assert!(robust.risk.probability <= nominal.probability, "{sname}, {ename}: robust {} > nominal {}", robust.risk.probability, nominal.probability);
+            if robust.risk.probability >= nominal.probability - ROBUST_TIE_PROBABILITY {
+                assert!(robust.risk.margin_rad >= nominal.margin_rad, "{sname}, {ename}: a tie must be won on the margin");
+            } else {
+                strictly_better += 1;
+            }
+            // inside the box
+            let (i, a) = (robust.cup.inclination_rad, robust.cup.anteversion_rad);
+            assert!(i >= settings.inclination_min_rad - 1e-12 && i <= settings.inclination_max_rad + 1e-12, "{sname}, {ename}");
+            assert!(a >= settings.anteversion_min_rad - 1e-12 && a <= settings.anteversion_max_rad + 1e-12, "{sname}, {ename}");
+            // its reported risk is that cup's risk, to the bit
+            let again = placement_risk(implant, m, &robust.cup, e, 5.0).unwrap();
+            assert_eq!(again, robust.risk, "{sname}, {ename}");
         }
-        // inside the box
-        assert!(robust.cup.inclination_rad >= settings.inclination_min_rad - 1e-12 && robust.cup.inclination_rad <= settings.inclination_max_rad + 1e-12);
-        // its reported risk is the risk of that cup
-        let again = placement_risk(&implant, &m, &robust.cup, &e, 5.0).unwrap();
-        assert!((again.probability - robust.risk.probability).abs() < 1e-12);
     }
+    assert!(strictly_better >= 5, "the cases must include cups the robust search actually improves ({strictly_better})");
 }
 
 /// With a neck in the coronal plane (no stem anteversion, flexion or adduction) and a motion
@@ -250,7 +271,7 @@ fn invalid_placement_errors_are_refused_by_name() {
         assert_eq!(err.field, field, "{err}");
     }
     let err = placement_risk(&implant, &m, &cup, &Technique::Freehand.preset(), 75.0).unwrap_err();
-    assert_eq!(err.field, "percentile");
+    assert_eq!(err.field, "percentile_pct");
 }
 
 #[test]
@@ -290,7 +311,7 @@ fn cli_technique_changes_the_probability_and_the_robust_cup() {
         let p = v["impingement_probability"].as_f64().unwrap();
         assert!((0.0..=1.0).contains(&p));
         assert_eq!(v["impingement_probability"], v["placement"]["nominal"]["impingement_probability"]);
-        assert!(v["robust_impingement_probability"].as_f64().unwrap() <= p + ROBUST_TIE_PROBABILITY);
+        assert!(v["robust_impingement_probability"].as_f64().unwrap() <= p);
         assert!(v["placement"]["femur_first"].as_array().unwrap().len() == 7);
     }
     assert_eq!(f["technique"], "freehand");
@@ -381,4 +402,78 @@ fn placement_view_draws_contours_and_the_robust_cup() {
     assert!(v.analysis.manual.is_some());
     let svg = render_svg_aid_map(&v.map, 640, 480).unwrap();
     assert!(svg.contains("robust") && svg.contains("P(impingement), freehand"), "the legend names the contours and the robust cup");
+}
+
+// ------------------------------------------------------------------ several activities
+
+/// `--technique` with `--activities`: the placement analysis runs on the union of the motions
+/// (src/activity/cup.rs). A placement impinges if any activity impinges, so for every cup the
+/// union's P(impingement) is at least each activity's and at most their sum; the union's nominal
+/// cup is Eq. (11) over the union, and its robust cup risks no more than it.
+#[test]
+fn placement_on_the_union_of_activities_counts_any_impinging_activity() {
+    use hipspine::activity::cup::{optimise_cup_for_activities, union_motion, ActivityMotion};
+    use hipspine::activity::Activity;
+    use hipspine::implant::{analyse_placement, PlacementRequest};
+    let implant = Implant::default();
+    // a deep flexion (anterior rim) and a standing extension (posterior rim)
+    let deep = ActivityMotion { activity: Activity::PickUp, motion: motion(118.0, 0.0), status: "converged".into(), peak_hip_flexion_deg: 118.0 };
+    let sts = ActivityMotion { activity: Activity::SitToStand, motion: motion(95.0, -18.0), status: "converged".into(), peak_hip_flexion_deg: 95.0 };
+    let motions = vec![sts.clone(), deep.clone()];
+    let (union, _) = union_motion(&motions).unwrap();
+    let settings = OptimiserSettings::default();
+    let e = Technique::Freehand.preset();
+    for (inc, ant) in [(42.0, 23.0), (40.0, 30.0), (45.0, 15.0), (43.0, 38.0)] {
+        let cup = CupOrientation::from_degrees(inc, ant);
+        let p = |m: &HipMotion| placement_risk(&implant, m, &cup, &e, 5.0).unwrap().probability;
+        let (pu, ps, pd) = (p(&union), p(&sts.motion), p(&deep.motion));
+        println!("{inc}/{ant}: union {pu:.5}, sit-to-stand {ps:.5}, pick-up {pd:.5}");
+        assert!(pu >= ps.max(pd) - 1e-12 && pu <= ps + pd + 1e-12, "{inc}/{ant}: {pu} {ps} {pd}");
+    }
+    let a = analyse_placement(&implant, &union, &settings, None, &PlacementRequest::preset(Technique::Freehand)).unwrap();
+    let u = optimise_cup_for_activities(&implant, &motions, &settings).unwrap();
+    assert_eq!(a.nominal.inclination_deg, u.recommendation.cup.inclination_deg());
+    assert_eq!(a.nominal.anteversion_deg, u.recommendation.cup.anteversion_deg());
+    assert!(a.robust.impingement_probability <= a.nominal.impingement_probability);
+    assert!(a.nominal.impingement_probability > 1e-4, "the union must be a case where placement error matters");
+}
+
+/// The CLI runs `--technique` with `--activities` (it was refused) and reports the union's
+/// placement analysis with the same keys as the single motion's.
+#[test]
+fn cli_technique_with_activities_analyses_the_union() {
+    let v = json_of(&["optimize-cup", "--grid", "10", "--activities", "sit-to-stand,seated-reach", "--technique", "navigation", "--json"]);
+    assert_eq!(v["technique"], "navigation");
+    assert_eq!(v["activities"], serde_json::json!(["sit-to-stand", "seated-reach"]));
+    let p = v["impingement_probability"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&p));
+    assert!(v["robust_impingement_probability"].as_f64().unwrap() <= p);
+    assert_eq!(v["placement"]["nominal"]["anteversion_deg"], v["recommended_anteversion_deg"]);
+    assert_eq!(v["placement"]["nominal"]["inclination_deg"], v["recommended_inclination_deg"]);
+    let text = hipspine(&["optimize-cup", "--grid", "10", "--activities", "sit-to-stand,seated-reach", "--technique", "navigation"]);
+    assert!(text.status.success(), "{}", String::from_utf8_lossy(&text.stderr));
+    assert!(String::from_utf8_lossy(&text.stdout).contains("Placement error over the union of the activities"));
+}
+
+// ------------------------------------------------------------------ reproducibility
+
+/// The probability results are reproducible to the last bit: the probe's numbers (nominal cup,
+/// risks of three cups, a map and the robust cup under four errors) equal the committed
+/// `tests/data/placement_bits.txt`, which the page test `web-tests/placement.test.mjs` also
+/// compares the browser's wasm numbers with (so wasm = native, bit for bit).
+/// `HIPSPINE_BLESS=1 cargo test --test placement_error placement_numbers` rewrites the file.
+#[test]
+fn placement_numbers_match_the_committed_bits() {
+    let probe = hipspine::implant::risk::reproducibility_probe().unwrap();
+    let text: String = probe.iter().map(|(k, v)| format!("{k} {:016x}\n", v.to_bits())).collect();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/placement_bits.txt");
+    if std::env::var_os("HIPSPINE_BLESS").is_some() {
+        std::fs::write(path, &text).unwrap();
+    }
+    let committed = std::fs::read_to_string(path).expect("tests/data/placement_bits.txt (HIPSPINE_BLESS=1 writes it)");
+    for (c, t) in committed.lines().zip(text.lines()) {
+        assert_eq!(c, t, "a placement number changed bits");
+    }
+    assert_eq!(committed.lines().count(), text.lines().count());
+    assert!(probe.len() > 80);
 }

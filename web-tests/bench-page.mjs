@@ -32,6 +32,20 @@ try {
     for (let i = 0; i < 10; i++) wasm_bindgen.draw_aid_map(c, v.plots.map);
     return (performance.now() - t) / 10;
   });
+  // the placement panel (www/placement.js): technique change -> P field + robust cup computed
+  // in the worker (round trip) and the map redrawn with the contours; 10 changes
+  const placementMs = [];
+  const placementDrawMs = [];
+  await s.page.waitForFunction(() => (window.hipspinePage.placementResponses || 0) >= 1, null, { timeout: 120000 });
+  for (let i = 0; i < 10; i++) {
+    const t = ['robotic', 'navigation', 'freehand'][i % 3];
+    const before = await s.page.evaluate(() => window.hipspinePage.placementResponses || 0);
+    await s.page.selectOption('#placement-technique', t);
+    await s.page.waitForFunction((n) => (window.hipspinePage.placementResponses || 0) > n, before, { timeout: 60000 });
+    const [ms, draw] = await s.page.evaluate(() => [window.hipspinePage.placementMs, window.hipspinePage.placementDrawMs]);
+    placementMs.push(ms);
+    placementDrawMs.push(draw);
+  }
   const wasmBench = await s.page.evaluate(() => wasm_bindgen.run_benchmarks());
   await s.close();
 
@@ -45,6 +59,7 @@ try {
   console.log(`  slider move -> redrawn plots   median ${median(moves).toFixed(0)} ms over 20 moves (min ${Math.min(...moves).toFixed(0)}, max ${Math.max(...moves).toFixed(0)})  [< 300 ms]`);
  console.log(`  (of the 20 moves, ${unconverged} ended without convergence and kept the last good result)`);
   console.log(`  minimum-AID map redraw         ${mapMs.toFixed(1)} ms  [< 50 ms]`);
+  console.log(`  placement: P field + robust cup in the worker, round trip  median ${median(placementMs).toFixed(1)} ms over 10 technique changes (max ${Math.max(...placementMs).toFixed(1)}); map redraw with contours ${median(placementDrawMs).toFixed(1)} ms  [< 50 ms]`);
   console.log('\nSame benchmarks, native vs wasm (Chromium), one run, milliseconds');
   console.log('  benchmark'.padEnd(48) + 'native'.padStart(10) + 'wasm'.padStart(10) + '  ratio');
   for (const [name, w] of Object.entries(wasmBench)) {

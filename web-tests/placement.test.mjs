@@ -15,6 +15,16 @@ test('the technique changes the probability and the robust cup; a bad SD is refu
   const s = await openPage(browser);
   try {
     await waitPlacement(s.page, 1);
+    // the technique controls are the schema's placement entries (src/planner/schema_placement.rs)
+    const controls = await s.page.evaluate(() => wasm_bindgen.input_schema().placement.fields.map((f) => {
+      const el = document.getElementById('placement-' + f.name);
+      return { f, el: el && { min: Number(el.min), max: Number(el.max), step: Number(el.step), value: Number(el.value) } };
+    }));
+    assert.equal(controls.length, 7);
+    for (const { f, el } of controls) {
+      assert.ok(el, `no control for ${f.name}`);
+      assert.deepEqual(el, { min: f.range.min, max: f.range.max, step: f.step, value: f.default }, f.name);
+    }
     const freehand = await placement(s.page);
     assert.equal(freehand.analysis.technique, 'freehand');
     const p = freehand.analysis.nominal.impingement_probability;
@@ -50,5 +60,22 @@ test('the technique changes the probability and the robust cup; a bad SD is refu
     assert.match(await s.page.textContent('#placement-error-sd_anteversion_deg'), /sd_anteversion_deg/);
     await screenshot(s.page, 'placement-robotic');
     assert.deepEqual(s.consoleErrors, []);
+  } finally { await s.close(); }
+});
+
+// The probability results are bit-identical in the browser and natively: the wasm probe's
+// numbers against tests/data/placement_bits.txt, which the native test
+// placement_numbers_match_the_committed_bits (tests/placement_error.rs) checks too.
+test('the placement numbers in wasm equal the native ones to the bit', async () => {
+  const { readFileSync } = await import('node:fs');
+  const committed = readFileSync(new URL('../tests/data/placement_bits.txt', import.meta.url), 'utf8');
+  const s = await openPage(browser);
+  try {
+    await s.page.waitForFunction(() => window.hipspinePage.ready, null, { timeout: 120000 });
+    const probe = await s.page.evaluate(() => wasm_bindgen.placement_probe());
+    const a = committed.trim().split('\n');
+    const b = probe.trim().split('\n');
+    assert.ok(a.length > 80, String(a.length));
+    assert.deepEqual(b, a);
   } finally { await s.close(); }
 });

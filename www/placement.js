@@ -1,15 +1,16 @@
-// The placement-error panel: a technique selector with its SDs (built from the core's
-// placement_inputs(), no number written here), the card's sentence, and the P(impingement)
-// contours on the map. It asks the worker for the analysis after a plan is drawn, so it never
-// sits on the solve path; the map is redrawn with the contours when the answer arrives.
+// The placement-error panel: a technique selector with its SDs (built from the core's input
+// schema, input_schema().placement: src/planner/schema_placement.rs; no number written here), the
+// card's sentence, and the P(impingement) contours on the map. It asks the worker for the analysis
+// after a plan is drawn, so it never sits on the solve path; the map is redrawn with the contours
+// when the answer arrives.
 'use strict';
 
 const placementState = { inputs: null, view: null, forView: null, request: null, nextId: 1, latest: 0, sentAt: 0 };
 
 function placementBuild() {
   if (placementState.inputs) return true;
-  if (typeof wasm_bindgen === 'undefined' || !wasm_bindgen.placement_inputs) return false;
-  const inputs = wasm_bindgen.placement_inputs();
+  if (typeof wasm_bindgen === 'undefined' || !wasm_bindgen.input_schema) return false;
+  const inputs = wasm_bindgen.input_schema().placement;
   placementState.inputs = inputs;
   const select = $('placement-technique');
   for (const [name] of inputs.techniques) {
@@ -20,10 +21,12 @@ function placementBuild() {
   const box = $('placement-fields');
   for (const f of inputs.fields) {
     const label = document.createElement('label');
-    label.textContent = `${f.label}${f.unit ? ' (' + f.unit + ')' : ''} `;
+    label.textContent = `${f.label} `;
+    label.title = f.help;
     const input = document.createElement('input');
-    Object.assign(input, { type: 'number', id: 'placement-' + f.name, min: f.min, max: f.max, step: f.step });
+    Object.assign(input, { type: 'number', id: 'placement-' + f.name, min: f.range.min, max: f.range.max, step: f.step, value: f.default });
     input.dataset.field = f.name;
+    input.dataset.path = f.path;
     input.addEventListener('change', placementRequest);
     label.appendChild(input);
     const err = document.createElement('span');
@@ -32,8 +35,7 @@ function placementBuild() {
     box.appendChild(label);
   }
   select.addEventListener('change', () => { placementPreset(select.value); placementRequest(); });
-  placementPreset(inputs.techniques[0][0]);
-  $('placement-percentile_pct').value = inputs.default_percentile_pct;
+  placementPreset(inputs.default_technique);
   return true;
 }
 
@@ -43,12 +45,14 @@ function placementPreset(name) {
   for (const [k, v] of Object.entries(preset)) $('placement-' + k).value = v;
 }
 
+// The panel's PlacementRequest: each field at its schema path ('error' or the request itself).
 function placementRead() {
-  const error = {};
+  const request = { technique: $('placement-technique').value, error: {} };
   for (const f of placementState.inputs.fields) {
-    if (f.name !== 'percentile_pct') error[f.name] = Number($('placement-' + f.name).value);
+    const v = Number($('placement-' + f.name).value);
+    if (f.path === '') request[f.name] = v; else request[f.path][f.name] = v;
   }
-  return { technique: $('placement-technique').value, error, percentile_pct: Number($('placement-percentile_pct').value) };
+  return request;
 }
 
 function placementClearErrors() {

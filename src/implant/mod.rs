@@ -43,7 +43,7 @@ pub use geometry::{impingement_side, Implant, ImpingementSide};
 pub use motion::{aid_trajectory, AidTrajectory, CriticalInstant, HipMotion};
 pub use optimise::{optimise_cup, CupRecommendation, OptimiserSettings};
 pub use placement::{combined_anteversion, CombinedAnteversion, PlacementError, Technique};
-pub use risk::{placement_risk, probability_map, robust_cup, PlacementRisk, RobustCup};
+pub use risk::{placement_risk, probability_map, robust_cup, PlacementRisk, RiskEngine, RobustCup};
 pub use orientation::{CupOrientation, InclinationAnteversion, OrientationDefinition};
 pub use uncertainty::{analyse_placement, PlacementAnalysis, PlacementRequest};
 pub use scan::{scan_orientations, OrientationGrid, OrientationScan, ScannedOrientation};

@@ -170,45 +170,7 @@ impl PlacementError {
 /// Checks a percentile (percent) against [`PERCENTILE_RANGE_PCT`].
 pub fn validate_percentile(percentile_pct: f64) -> Result<(), InputError> {
     let (lo, hi) = PERCENTILE_RANGE_PCT;
-    InputError::check_range("percentile", percentile_pct, lo, hi, "%")
-}
-
-/// One editable number of a placement error, as the page builds its control.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct PlacementField {
-    /// The field of [`PlacementError`] (or `percentile_pct`).
-    pub name: &'static str,
-    pub label: &'static str,
-    pub unit: &'static str,
-    pub min: f64,
-    pub max: f64,
-    pub step: f64,
-}
-
-/// The techniques with their presets, and every field with its range: what the page's
-/// controls are built from (no number about these inputs is written in JavaScript).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct PlacementInputs {
-    pub techniques: Vec<(Technique, PlacementError)>,
-    pub fields: Vec<PlacementField>,
-    pub default_percentile_pct: f64,
-}
-
-pub fn placement_inputs() -> PlacementInputs {
-    let f = |name, label, unit, (min, max): (f64, f64), step| PlacementField { name, label, unit, min, max, step };
-    PlacementInputs {
-        techniques: [Technique::Freehand, Technique::Navigation, Technique::Robotic, Technique::Custom].iter().map(|&t| (t, t.preset())).collect(),
-        fields: vec![
-            f("sd_inclination_deg", "SD inclination", "°", SD_INCLINATION_RANGE_DEG, 0.1),
-            f("sd_anteversion_deg", "SD anteversion", "°", SD_ANTEVERSION_RANGE_DEG, 0.1),
-            f("bias_inclination_deg", "bias inclination", "°", BIAS_RANGE_DEG, 0.1),
-            f("bias_anteversion_deg", "bias anteversion", "°", BIAS_RANGE_DEG, 0.1),
-            f("correlation", "correlation", "", CORRELATION_RANGE, 0.05),
-            f("sd_stem_deg", "SD stem anteversion", "°", SD_STEM_RANGE_DEG, 0.1),
-            f("percentile_pct", "margin percentile", "%", PERCENTILE_RANGE_PCT, 0.5),
-        ],
-        default_percentile_pct: DEFAULT_PERCENTILE_PCT,
-    }
+    InputError::check_range("percentile_pct", percentile_pct, lo, hi, "%")
 }
 
 // ------------------------------------------------------------------ combined anteversion
@@ -323,7 +285,7 @@ mod tests {
             assert_eq!(err.field, field);
             assert!(err.message.contains("must be between"), "{err}");
         }
-        assert_eq!(validate_percentile(0.1).unwrap_err().field, "percentile");
+        assert_eq!(validate_percentile(0.1).unwrap_err().field, "percentile_pct");
         validate_percentile(5.0).unwrap();
     }
 

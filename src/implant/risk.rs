@@ -33,7 +33,7 @@
 
 use super::geometry::Implant;
 use super::motion::{aid_trajectory, HipMotion};
-use super::optimise::OptimiserSettings;
+use super::optimise::{CupRecommendation, OptimiserSettings};
 use super::orientation::CupOrientation;
 use super::placement::{validate_percentile, PlacementError};
 use super::scan::grid_values;
@@ -45,14 +45,14 @@ use std::f64::consts::{FRAC_PI_2, PI, SQRT_2, TAU};
 const INCLINATION_WINDOW_SD: f64 = 5.0;
 /// The stated error's floor: the inclination tails beyond ±5 SD (2Φ(−5) = 5.7e-7), rounded up.
 pub const PROBABILITY_ERROR_FLOOR: f64 = 1e-6;
-/// Two robust candidates whose probabilities differ by at most this are tied, and the one with
-/// the larger percentile margin wins (0.1 percentage point: below any clinical distinction, and
-/// above the quadrature's stated error on the cases tested).
-pub const ROBUST_TIE_PROBABILITY: f64 = 1e-3;
+/// Two robust candidates tie when both probabilities lie within this of the lowest (and neither
+/// is above the nominal cup's): the stated error's floor, below which the method does not
+/// resolve probabilities; the larger percentile margin then wins. (It was 10⁻³, which let a
+/// cup 0.02 percentage point riskier than the nominal one win on its margin.)
+pub const ROBUST_TIE_PROBABILITY: f64 = PROBABILITY_ERROR_FLOOR;
 /// Step of the robust search's grid (deg).
 pub const ROBUST_GRID_STEP_DEG: f64 = 1.0;
-/// The hill-climb's steps (deg) and at most this many moves at each.
-pub const ROBUST_CLIMB_STEPS_DEG: [f64; 1] = [1.0];
+/// At most this many moves of the margin hill-climb among tied grid neighbours.
 const ROBUST_CLIMB_MOVES: usize = 6;
 /// The reported margin is solved to this (rad, 5.7e-6°); the robust search compares margins
 /// solved to [`SEARCH_QUANTILE_TOLERANCE_RAD`] (0.006°).
@@ -196,6 +196,52 @@ struct Line {
     axis: Axis,
     sinusoids: Vec<(f64, f64, f64)>,
     safe: Intervals,
+    /// The instants that can bind for thresholds in a range (the range, the instants): see
+    /// [`binding_instants`]. The quantile's search keeps it for its bracket.
+    binding: std::cell::RefCell<Option<((f64, f64), Vec<(f64, f64, f64)>)>>,
+}
+
+/// Whether every interval of `set` lies inside one of `pieces`.
+fn covers(pieces: &[(f64, f64)], set: &[(f64, f64)]) -> bool {
+    set.iter().all(|&(lo, hi)| pieces.iter().any(|&(plo, phi)| plo <= lo && hi <= phi))
+}
+
+/// The instants of a line that can shape its safe set for any threshold τ in [τ_lo, τ_hi]; the
+/// others may be dropped without changing the safe set at any such τ, to the bit.
+///
+/// An instant's safe arc A(τ) shrinks as τ grows (its half-width π/2 − asin((τ − C)/R)). Kept
+/// instants K start with those whose arcs give an endpoint of the whole safe set at τ_lo; an
+/// instant u is dropped when A_u(τ_hi) covers S = ∩_K A(τ_lo) ∩ window. Then for τ in the range
+/// A_u(τ) ⊇ A_u(τ_hi) ⊇ S ⊇ ∩_K A(τ), so u never cuts the intersection; S only shrinks as K
+/// grows, so an earlier drop stays valid. The intersection's endpoints are the kept arcs'
+/// endpoints, computed as before: the same bits.
+fn binding_instants(axis: Axis, sinusoids: &[(f64, f64, f64)], tau_lo: f64, tau_hi: f64) -> Vec<(f64, f64, f64)> {
+    let window = axis.window();
+    let full = safe_set(axis, sinusoids, tau_lo);
+    let ends: Vec<f64> = full.iter().flat_map(|&(lo, hi)| [lo, hi]).filter(|&e| e != window.0 && e != window.1).collect();
+    let mut kept = Vec::new();
+    let mut rest = Vec::new();
+    for &(r, psi, c) in sinusoids {
+        let (pieces, count) = arc_pieces(r, psi, tau_lo - c, window);
+        if pieces[..count].iter().any(|&(lo, hi)| ends.contains(&lo) || ends.contains(&hi)) {
+            kept.push((r, psi, c));
+        } else {
+            rest.push((r, psi, c));
+        }
+    }
+    let mut set = safe_set(axis, &kept, tau_lo);
+    let mut next = Vec::with_capacity(4);
+    for (r, psi, c) in rest {
+        let (hp, hc) = arc_pieces(r, psi, tau_hi - c, window);
+        if covers(&hp[..hc], &set) {
+            continue;
+        }
+        kept.push((r, psi, c));
+        let (lp, lc) = arc_pieces(r, psi, tau_lo - c, window);
+        intersect_into(&set, &lp[..lc], &mut next);
+        std::mem::swap(&mut set, &mut next);
+    }
+    kept
 }
 
 /// The coordinates inside `window` (length < 2π) where R sin(x + ψ) > threshold: at most two
@@ -338,7 +384,8 @@ impl Integrator {
         } else {
             vec![(planned_stem, 1.0)]
         };
-        let limit = implant.impingement_free_angle_rad();
+        // Implant::impingement_free_angle_rad with libm's asin (std's is the platform's)
+        let limit = FRAC_PI_2 + implant.alpha_rad() - libm::asin(implant.neck_diameter_mm / implant.head_diameter_mm);
         Integrator {
             limit,
             tau0: libm::cos(limit),
@@ -411,7 +458,7 @@ impl Integrator {
                 })
                 .collect();
             let safe = safe_set(self.axis, &sinusoids, self.tau0);
-            self.lines.insert(key, Line { axis: self.axis, sinusoids, safe });
+            self.lines.insert(key, Line { axis: self.axis, sinusoids, safe, binding: Default::default() });
         }
         &self.lines[&key]
     }
@@ -510,15 +557,41 @@ impl Integrator {
 
     /// P(min AID ≤ c) for a planned cup (c in rad).
     fn cdf(&mut self, planned: &CupOrientation, c: f64) -> f64 {
+        self.cdf_within(planned, c, None)
+    }
+
+    /// The threshold cos(limit − c) of P(min AID ≤ c), or the answer itself (0 or 1) when the
+    /// angle leaves (0, π).
+    fn threshold(&self, c: f64) -> Result<f64, f64> {
         let angle = self.limit - c;
         if angle <= 0.0 {
-            return 1.0;
+            Err(1.0)
+        } else if angle >= PI {
+            Err(0.0)
+        } else {
+            Ok(libm::cos(angle))
         }
-        if angle >= PI {
-            return 0.0;
-        }
-        let tau = libm::cos(angle);
-        self.integrate(planned, |line, mean, sd| impinging_mass(&safe_set(line.axis, &line.sinusoids, tau), mean, sd)).clamp(0.0, 1.0)
+    }
+
+    /// [`Integrator::cdf`]; with `range` = (τ_lo, τ_hi) holding this c's threshold, each line
+    /// uses only its [`binding_instants`] for that range (the same value, fewer arcs).
+    fn cdf_within(&mut self, planned: &CupOrientation, c: f64, range: Option<(f64, f64)>) -> f64 {
+        let tau = match self.threshold(c) {
+            Ok(t) => t,
+            Err(p) => return p,
+        };
+        let p = self.integrate(planned, |line, mean, sd| match range {
+            Some((lo, hi)) if lo <= tau && tau <= hi => {
+                let mut cache = line.binding.borrow_mut();
+                if cache.as_ref().is_none_or(|(r, _)| *r != (lo, hi)) {
+                    *cache = Some(((lo, hi), binding_instants(line.axis, &line.sinusoids, lo, hi)));
+                }
+                let kept = &cache.as_ref().expect("just set").1;
+                impinging_mass(&safe_set(line.axis, kept, tau), mean, sd)
+            }
+            _ => impinging_mass(&safe_set(line.axis, &line.sinusoids, tau), mean, sd),
+        });
+        p.clamp(0.0, 1.0)
     }
 
     /// The `q`-quantile (0 < q < 1) of the min AID (rad): the smallest c with CDF(c) ≥ q, by
@@ -535,6 +608,11 @@ impl Integrator {
         if fb < 0.0 {
             (b, fb) = (self.limit, 1.0 - q);
         }
+        // every later c lies inside (a, b): its threshold inside [τ(a), τ(b)]
+        let range = match (self.threshold(a), self.threshold(b)) {
+            (Ok(lo), Ok(hi)) if lo <= hi => Some((lo, hi)),
+            _ => None,
+        };
         let mut side = 0;
         let mut width = b - a;
         for it in 0..200 {
@@ -548,7 +626,7 @@ impl Integrator {
             }
             let c = if stalled || fb - fa <= 0.0 { 0.5 * (a + b) } else { (a * fb - b * fa) / (fb - fa) };
             let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
-            let fc = self.cdf(planned, c) - q;
+            let fc = self.cdf_within(planned, c, range) - q;
             if fc >= 0.0 {
                 b = c;
                 fb = fc;
@@ -611,6 +689,235 @@ fn biased(cup: &CupOrientation, error: &PlacementError) -> CupOrientation {
     }
 }
 
+/// One implant, motion and placement error, with the quadrature's lines kept between calls: the
+/// map, the robust search and the reported risks of one plan share them (a line depends only on
+/// the inclination node and the stem, not on the planned cup). Every answer is the same, to the
+/// bit, as a fresh engine's: the cache only saves work.
+pub struct RiskEngine {
+    implant: Implant,
+    motion: HipMotion,
+    error: PlacementError,
+    fine: Integrator,
+    coarse: Option<Integrator>,
+    ranking: Option<Integrator>,
+    /// The cups of earlier [`RiskEngine::probability_map`] calls with their probabilities, by
+    /// orientation to 10⁻⁶° (a map computed for the page serves the robust search).
+    known: BTreeMap<(i64, i64), (CupOrientation, f64)>,
+    /// Risks already reported, by the cup's and the percentile's bits.
+    risks: BTreeMap<(u64, u64, u64), PlacementRisk>,
+}
+
+/// A cup's orientation to 10⁻⁶° (the key of [`RiskEngine::known`]).
+fn orientation_key(cup: &CupOrientation) -> (i64, i64) {
+    ((cup.inclination_rad.to_degrees() * 1e6).round() as i64, (cup.anteversion_rad.to_degrees() * 1e6).round() as i64)
+}
+
+impl RiskEngine {
+    /// Validates the implant, the motion and the error.
+    pub fn new(implant: &Implant, motion: &HipMotion, error: &PlacementError) -> Result<RiskEngine, InputError> {
+        validate_all(implant, motion, error, super::placement::DEFAULT_PERCENTILE_PCT)?;
+        Ok(RiskEngine {
+            implant: implant.clone(),
+            motion: motion.clone(),
+            error: error.clone(),
+            fine: Integrator::new(implant, motion, error, FINE),
+            coarse: None,
+            ranking: None,
+            known: BTreeMap::new(),
+            risks: BTreeMap::new(),
+        })
+    }
+
+    pub fn error(&self) -> &PlacementError {
+        &self.error
+    }
+
+    /// P(min AID ≤ 0) of a planned cup (the full rule; with every SD zero, 0 or 1 exactly).
+    pub fn probability(&mut self, cup: &CupOrientation) -> f64 {
+        self.fine.probability(cup)
+    }
+
+    /// P(impingement) and the percentile margin of `cup` (see [`placement_risk`]).
+    pub fn risk(&mut self, cup: &CupOrientation, percentile_pct: f64) -> Result<PlacementRisk, InputError> {
+        validate_percentile(percentile_pct)?;
+        cup.validate()?;
+        if self.error.is_deterministic() {
+            let t = aid_trajectory(&self.implant, &biased(cup, &self.error), &self.motion)?;
+            return Ok(PlacementRisk {
+                probability: if t.impinges { 1.0 } else { 0.0 },
+                probability_error: 0.0,
+                percentile_pct,
+                margin_rad: t.minimum.aid_rad,
+            });
+        }
+        let key = (cup.inclination_rad.to_bits(), cup.anteversion_rad.to_bits(), percentile_pct.to_bits());
+        if let Some(r) = self.risks.get(&key) {
+            return Ok(r.clone());
+        }
+        let probability = self.fine.probability(cup);
+        let coarse = self.coarse.get_or_insert_with(|| Integrator::new(&self.implant, &self.motion, &self.error, COARSE));
+        let probability_error = (probability - coarse.probability(cup)).abs() + PROBABILITY_ERROR_FLOOR;
+        let margin_rad = self.fine.quantile(cup, percentile_pct / 100.0, QUANTILE_TOLERANCE_RAD);
+        let risk = PlacementRisk { probability, probability_error, percentile_pct, margin_rad };
+        self.risks.insert(key, risk.clone());
+        Ok(risk)
+    }
+
+    /// P(impingement) on a grid of planned cups (rad), `[j * inclinations.len() + i]` (see
+    /// [`probability_map`]).
+    pub fn probability_map(&mut self, inclinations_rad: &[f64], anteversions_rad: &[f64]) -> Vec<f64> {
+        let field = self.fine.probability_grid(inclinations_rad, anteversions_rad);
+        let ni = inclinations_rad.len();
+        for (j, &anteversion_rad) in anteversions_rad.iter().enumerate() {
+            for (i, &inclination_rad) in inclinations_rad.iter().enumerate() {
+                let cup = CupOrientation { inclination_rad, anteversion_rad };
+                self.known.entry(orientation_key(&cup)).or_insert((cup, field[j * ni + i]));
+            }
+        }
+        field
+    }
+
+    /// The margin the robust search ranks tied cups by (a cheaper rule; a ranking, not a report).
+    fn ranking_margin(&mut self, cup: &CupOrientation, q: f64) -> f64 {
+        let ranking = self.ranking.get_or_insert_with(|| Integrator::new(&self.implant, &self.motion, &self.error, RANKING));
+        ranking.quantile(cup, q, SEARCH_QUANTILE_TOLERANCE_RAD)
+    }
+
+    /// The robust cup in the box of `settings`, never riskier than `nominal` (Eq. 11's cup of
+    /// the same box, a candidate itself); see [`robust_cup`].
+    pub fn robust_cup(&mut self, settings: &OptimiserSettings, nominal: &CupRecommendation, percentile_pct: f64) -> Result<RobustCup, InputError> {
+        validate_percentile(percentile_pct)?;
+        settings.validate()?;
+        let s = settings;
+        let (i_lo, i_hi, a_lo, a_hi) = (s.inclination_min_rad, s.inclination_max_rad, s.anteversion_min_rad, s.anteversion_max_rad);
+        let edge = 1e-9;
+        let at_bounds = |c: &CupOrientation| {
+            (
+                i_hi > i_lo && (c.inclination_rad - i_lo < edge || i_hi - c.inclination_rad < edge),
+                a_hi > a_lo && (c.anteversion_rad - a_lo < edge || a_hi - c.anteversion_rad < edge),
+            )
+        };
+        let e = &self.error;
+        if e.is_deterministic() && e.bias_inclination_deg == 0.0 && e.bias_anteversion_deg == 0.0 {
+            let (inclination_at_bound, anteversion_at_bound) = at_bounds(&nominal.cup);
+            return Ok(RobustCup {
+                cup: nominal.cup,
+                risk: PlacementRisk {
+                    probability: if nominal.trajectory.impinges { 1.0 } else { 0.0 },
+                    probability_error: 0.0,
+                    percentile_pct,
+                    margin_rad: nominal.min_aid_rad,
+                },
+                tie_broken_by_margin: true,
+                inclination_at_bound,
+                anteversion_at_bound,
+                evaluations: 1,
+            });
+        }
+        let q = percentile_pct / 100.0;
+        let step = ROBUST_GRID_STEP_DEG.to_radians();
+        let incs = grid_values(i_lo, i_hi, step);
+        let ants = grid_values(a_lo, a_hi, step);
+        // the full rule on the grid (the map's rule: the robust cup is the minimum of the
+        // drawn field; points the map already holds are taken from it), and the nominal cup as
+        // one more candidate, last
+        let keys: Vec<(i64, i64)> =
+            ants.iter().flat_map(|&a| incs.iter().map(move |&i| orientation_key(&CupOrientation { inclination_rad: i, anteversion_rad: a }))).collect();
+        let mut grid: Vec<Candidate> = Vec::with_capacity(keys.len() + 1);
+        if keys.iter().all(|k| self.known.contains_key(k)) {
+            for k in &keys {
+                let (cup, probability) = self.known[k];
+                grid.push(Candidate { cup, probability, margin: None });
+            }
+        } else {
+            let field = self.probability_map(&incs, &ants);
+            for (j, &ant) in ants.iter().enumerate() {
+                for (i, &inc) in incs.iter().enumerate() {
+                    let cup = CupOrientation { inclination_rad: inc, anteversion_rad: ant };
+                    grid.push(Candidate { cup, probability: field[j * incs.len() + i], margin: None });
+                }
+            }
+        }
+        let nominal_p = self.fine.probability(&nominal.cup);
+        let nominal_k = grid.len();
+        grid.push(Candidate { cup: nominal.cup, probability: nominal_p, margin: None });
+        let evaluations = grid.len();
+        // tied: within the tolerance of the lowest, and no riskier than the nominal cup
+        let p_min = grid.iter().map(|c| c.probability).fold(f64::INFINITY, f64::min);
+        let ceiling = (p_min + ROBUST_TIE_PROBABILITY).min(nominal_p);
+        let is_tied = |c: &Candidate| c.probability <= ceiling;
+        let tied: Vec<usize> = (0..grid.len()).filter(|&k| is_tied(&grid[k])).collect();
+        let better = |a: &Candidate, b: &Candidate| match (a.margin, b.margin) {
+            (Some(x), Some(y)) if x != y => x > y,
+            _ => a.probability < b.probability,
+        };
+        let mut best = tied[0];
+        if tied.len() == 1 {
+            // nothing to break
+        } else {
+            // margins on an evenly strided subset of the tied cups (and the nominal one), then
+            // a hill-climb over the tied grid neighbours towards a larger margin
+            let stride = tied.len().div_ceil(MAX_TIE_CANDIDATES).max(1);
+            let mut seeds: Vec<usize> = tied.iter().copied().step_by(stride).collect();
+            if is_tied(&grid[nominal_k]) && !seeds.contains(&nominal_k) {
+                seeds.push(nominal_k);
+            }
+            for &k in &seeds {
+                let m = self.ranking_margin(&grid[k].cup, q);
+                grid[k].margin = Some(m);
+                if k != best && (grid[best].margin.is_none() || better(&grid[k], &grid[best])) {
+                    best = k;
+                }
+            }
+            let ni = incs.len() as i64;
+            let nj = ants.len() as i64;
+            for _ in 0..ROBUST_CLIMB_MOVES {
+                if best == nominal_k {
+                    break;
+                }
+                let centre = best;
+                let (ci, cj) = ((centre % incs.len()) as i64, (centre / incs.len()) as i64);
+                for dj in -1..=1i64 {
+                    for di in -1..=1i64 {
+                        let (i, j) = (ci + di, cj + dj);
+                        if (di == 0 && dj == 0) || i < 0 || j < 0 || i >= ni || j >= nj {
+                            continue;
+                        }
+                        let k = (j * ni + i) as usize;
+                        if !is_tied(&grid[k]) {
+                            continue;
+                        }
+                        if grid[k].margin.is_none() {
+                            let m = self.ranking_margin(&grid[k].cup, q);
+                            grid[k].margin = Some(m);
+                        }
+                        if better(&grid[k], &grid[best]) {
+                            best = k;
+                        }
+                    }
+                }
+                if best == centre {
+                    break;
+                }
+            }
+        }
+        // the report, on the full rule; the guarantee checked on it: never riskier than the
+        // nominal cup, and on a tie with it, not a smaller reported margin
+        let mut cup = grid[best].cup;
+        let mut risk = self.risk(&cup, percentile_pct)?;
+        if best != nominal_k {
+            let nominal_risk = self.risk(&nominal.cup, percentile_pct)?;
+            let tie = risk.probability >= nominal_risk.probability - ROBUST_TIE_PROBABILITY;
+            if risk.probability > nominal_risk.probability || (tie && nominal_risk.margin_rad > risk.margin_rad) {
+                cup = nominal.cup;
+                risk = nominal_risk;
+            }
+        }
+        let (inclination_at_bound, anteversion_at_bound) = at_bounds(&cup);
+        Ok(RobustCup { cup, risk, tie_broken_by_margin: tied.len() > 1, inclination_at_bound, anteversion_at_bound, evaluations })
+    }
+}
+
 /// P(impingement) and the percentile margin of `cup` (the planned orientation; the stem is the
 /// implant's) under `error`. With every SD zero: the nominal answer of the (biased) cup exactly.
 pub fn placement_risk(
@@ -621,22 +928,7 @@ pub fn placement_risk(
     percentile_pct: f64,
 ) -> Result<PlacementRisk, InputError> {
     validate_all(implant, motion, error, percentile_pct)?;
-    cup.validate()?;
-    if error.is_deterministic() {
-        let t = aid_trajectory(implant, &biased(cup, error), motion)?;
-        return Ok(PlacementRisk {
-            probability: if t.impinges { 1.0 } else { 0.0 },
-            probability_error: 0.0,
-            percentile_pct,
-            margin_rad: t.minimum.aid_rad,
-        });
-    }
-    let mut fine = Integrator::new(implant, motion, error, FINE);
-    let mut coarse = Integrator::new(implant, motion, error, COARSE);
-    let probability = fine.probability(cup);
-    let probability_error = (probability - coarse.probability(cup)).abs() + PROBABILITY_ERROR_FLOOR;
-    let margin_rad = fine.quantile(cup, percentile_pct / 100.0, QUANTILE_TOLERANCE_RAD);
-    Ok(PlacementRisk { probability, probability_error, percentile_pct, margin_rad })
+    RiskEngine::new(implant, motion, error)?.risk(cup, percentile_pct)
 }
 
 /// P(impingement) on a grid of planned cups (rad), ordered like the AID map:
@@ -648,9 +940,7 @@ pub fn probability_map(
     inclinations_rad: &[f64],
     anteversions_rad: &[f64],
 ) -> Result<Vec<f64>, InputError> {
-    validate_all(implant, motion, error, super::placement::DEFAULT_PERCENTILE_PCT)?;
-    let mut fine = Integrator::new(implant, motion, error, FINE);
-    Ok(fine.probability_grid(inclinations_rad, anteversions_rad))
+    Ok(RiskEngine::new(implant, motion, error)?.probability_map(inclinations_rad, anteversions_rad))
 }
 
 /// The orientation minimising P(impingement) within the optimiser's box.
@@ -659,8 +949,8 @@ pub struct RobustCup {
     pub cup: CupOrientation,
     /// Its risk (probability, stated error, margin).
     pub risk: PlacementRisk,
-    /// Whether the probability was tied (within [`ROBUST_TIE_PROBABILITY`]) at several grid
-    /// points, so the percentile margin chose among them.
+    /// Whether several candidates tied on the probability (within [`ROBUST_TIE_PROBABILITY`] of
+    /// the lowest, none riskier than the nominal cup), so the percentile margin chose among them.
     pub tie_broken_by_margin: bool,
     pub inclination_at_bound: bool,
     pub anteversion_at_bound: bool,
@@ -672,29 +962,21 @@ pub struct RobustCup {
 struct Candidate {
     cup: CupOrientation,
     probability: f64,
-    margin: f64,
-}
-
-/// Whether `a` beats `b` given the lowest probability seen, `floor`: two cups within
-/// [`ROBUST_TIE_PROBABILITY`] of the floor tie and the larger margin wins; otherwise the lower
-/// probability wins. (Measuring ties from the floor, not from each other, keeps a chain of tied
-/// moves from drifting up in probability.)
-fn beats(a: &Candidate, b: &Candidate, floor: f64) -> bool {
-    let tied = |c: &Candidate| c.probability <= floor + ROBUST_TIE_PROBABILITY;
-    if tied(a) && tied(b) {
-        a.margin > b.margin
-    } else {
-        a.probability < b.probability
-    }
+    /// The ranking margin, once computed.
+    margin: Option<f64>,
 }
 
 /// The robust cup: minimises P(impingement) under `error` over the box of `settings` (the
-/// same box as Eq. 11's nominal optimum), ties broken by the margin at `percentile_pct`. A 1°
-/// grid over the box on the half-node rule, ties ranked by margins on a cheaper rule, then a
-/// hill-climb over the 8 neighbours on the grid; the cup found is evaluated with the full rule
-/// (its `risk`). The answer's resolution is the 1° grid: a fifth of the smallest preset SD. With every SD zero and no bias it
-/// is the nominal optimum of [`super::optimise_cup`] (every non-impinging cup ties, the margin
-/// is the min AID).
+/// same box as Eq. 11's nominal optimum), ties broken by the margin at `percentile_pct`. The
+/// candidates are a 1° grid over the box on the full rule (the map's) and Eq. (11)'s own cup;
+/// cups within [`ROBUST_TIE_PROBABILITY`] of the lowest probability and no riskier than Eq.
+/// (11)'s cup tie, and the larger margin (ranked on a cheaper rule, from an evenly strided
+/// subset, then a hill-climb over the tied grid neighbours) wins. The winner is reported on the
+/// full rule and checked there against Eq. (11)'s cup, which it replaces if riskier: **the
+/// robust cup never risks more than the nominal one** under the same error
+/// (`robust_cup_never_risks_more_than_the_nominal_one`). Its resolution is the 1° grid, a
+/// third of the smallest preset SD. With every SD zero and no bias it is the nominal optimum of
+/// [`super::optimise_cup`] (every non-impinging cup ties, the margin is the min AID).
 pub fn robust_cup(
     implant: &Implant,
     motion: &HipMotion,
@@ -704,106 +986,56 @@ pub fn robust_cup(
 ) -> Result<RobustCup, InputError> {
     validate_all(implant, motion, error, percentile_pct)?;
     settings.validate()?;
-    let s = settings;
-    let (i_lo, i_hi, a_lo, a_hi) = (s.inclination_min_rad, s.inclination_max_rad, s.anteversion_min_rad, s.anteversion_max_rad);
-    let edge = 1e-9;
-    let at_bounds = |c: &CupOrientation| {
-        (
-            i_hi > i_lo && (c.inclination_rad - i_lo < edge || i_hi - c.inclination_rad < edge),
-            a_hi > a_lo && (c.anteversion_rad - a_lo < edge || a_hi - c.anteversion_rad < edge),
-        )
-    };
-    if error.is_deterministic() && error.bias_inclination_deg == 0.0 && error.bias_anteversion_deg == 0.0 {
-        let rec = super::optimise_cup(implant, motion, settings)?;
-        let (inclination_at_bound, anteversion_at_bound) = at_bounds(&rec.cup);
-        return Ok(RobustCup {
-            cup: rec.cup,
-            risk: PlacementRisk {
-                probability: if rec.trajectory.impinges { 1.0 } else { 0.0 },
-                probability_error: 0.0,
-                percentile_pct,
-                margin_rad: rec.min_aid_rad,
-            },
-            tie_broken_by_margin: true,
-            inclination_at_bound,
-            anteversion_at_bound,
-            evaluations: rec.evaluations,
-        });
-    }
-    let q = percentile_pct / 100.0;
-    // the search runs on the coarse rule; the answer is re-evaluated on the fine one
-    let mut search = Integrator::new(implant, motion, error, COARSE);
-    let mut ranking = Integrator::new(implant, motion, error, RANKING);
-    let step = ROBUST_GRID_STEP_DEG.to_radians();
-    let incs = grid_values(i_lo, i_hi, step);
-    let ants = grid_values(a_lo, a_hi, step);
-    let probabilities = search.probability_grid(&incs, &ants);
-    let mut evaluations = probabilities.len();
-    let mut grid: Vec<Candidate> = Vec::with_capacity(incs.len() * ants.len());
-    for (i, &inc) in incs.iter().enumerate() {
-        for (j, &ant) in ants.iter().enumerate() {
-            let cup = CupOrientation { inclination_rad: inc, anteversion_rad: ant };
-            grid.push(Candidate { cup, probability: probabilities[j * incs.len() + i], margin: f64::NEG_INFINITY });
+    let nominal = super::optimise_cup(implant, motion, settings)?;
+    RiskEngine::new(implant, motion, error)?.robust_cup(settings, &nominal, percentile_pct)
+}
+
+/// Numbers of the placement analysis on a fixed motion (an 80° seat, a 100° peak at 30 %, −10° at
+/// standing; 51 samples, built with basic arithmetic only), for the check that they agree to the
+/// bit natively and in wasm: `tests/placement_error.rs` compares them with the committed
+/// `tests/data/placement_bits.txt`, and the page test `web-tests/placement.test.mjs` compares the
+/// browser's (the `placement_probe` test export) with the same file. Each entry: a name and a value.
+pub fn reproducibility_probe() -> Result<Vec<(String, f64)>, InputError> {
+    let n = 51;
+    let time: Vec<f64> = (0..n).map(|k| k as f64 * 0.03).collect();
+    let hip: Vec<f64> = (0..n)
+        .map(|k| {
+            let s = k as f64 / (n - 1) as f64;
+            let d = if s < 0.3 { 80.0 + 20.0 * (s / 0.3) } else { 100.0 - 110.0 * (s - 0.3) / 0.7 };
+            d.to_radians()
+        })
+        .collect();
+    let motion = HipMotion::from_hip_flexion(time, hip)?;
+    let implant = Implant::default();
+    let settings = OptimiserSettings::default();
+    let nominal = super::optimise_cup(&implant, &motion, &settings)?;
+    let mut out = vec![("nominal.inclination_rad".to_string(), nominal.cup.inclination_rad), ("nominal.anteversion_rad".to_string(), nominal.cup.anteversion_rad)];
+    let correlated = PlacementError { bias_inclination_deg: -1.7, bias_anteversion_deg: 7.8, correlation: 0.3, ..super::Technique::Freehand.preset() };
+    for (name, error) in [
+        ("freehand", super::Technique::Freehand.preset()),
+        ("navigation", super::Technique::Navigation.preset()),
+        ("robotic", super::Technique::Robotic.preset()),
+        ("biased-correlated", correlated),
+    ] {
+        let mut engine = RiskEngine::new(&implant, &motion, &error)?;
+        for (inc, ant) in [(42.0f64, 23.0f64), (40.0, 10.0), (45.0, 35.0)] {
+            let r = engine.risk(&CupOrientation::from_degrees(inc, ant), 5.0)?;
+            out.push((format!("{name}.{inc}/{ant}.probability"), r.probability));
+            out.push((format!("{name}.{inc}/{ant}.probability_error"), r.probability_error));
+            out.push((format!("{name}.{inc}/{ant}.margin_rad"), r.margin_rad));
         }
-    }
-    let p_min = grid.iter().map(|c| c.probability).fold(f64::INFINITY, f64::min);
-    let tied: Vec<usize> = (0..grid.len()).filter(|&k| grid[k].probability <= p_min + ROBUST_TIE_PROBABILITY).collect();
-    let stride = tied.len().div_ceil(MAX_TIE_CANDIDATES).max(1);
-    let mut best: Option<Candidate> = None;
-    for &k in tied.iter().step_by(stride) {
-        let mut c = grid[k];
-        c.margin = ranking.quantile(&c.cup, q, SEARCH_QUANTILE_TOLERANCE_RAD);
-        if best.as_ref().is_none_or(|b| beats(&c, b, p_min)) {
-            best = Some(c);
+        let incs: Vec<f64> = [30.0f64, 40.0, 50.0].iter().map(|d| d.to_radians()).collect();
+        let ants: Vec<f64> = [0.0f64, 15.0, 30.0, 45.0].iter().map(|d| d.to_radians()).collect();
+        for (k, p) in engine.probability_map(&incs, &ants).into_iter().enumerate() {
+            out.push((format!("{name}.map[{k}]"), p));
         }
+        let robust = engine.robust_cup(&settings, &nominal, 5.0)?;
+        out.push((format!("{name}.robust.inclination_rad"), robust.cup.inclination_rad));
+        out.push((format!("{name}.robust.anteversion_rad"), robust.cup.anteversion_rad));
+        out.push((format!("{name}.robust.probability"), robust.risk.probability));
+        out.push((format!("{name}.robust.margin_rad"), robust.risk.margin_rad));
     }
-    let mut best = best.expect("the grid holds at least one orientation");
-    let mut floor = p_min;
-    // hill-climb on the grid: move to a neighbour that beats the current cup until none does
-    // (the strided candidates above only seed it)
-    for step_deg in ROBUST_CLIMB_STEPS_DEG {
-        let h = f64::to_radians(step_deg);
-        for _ in 0..ROBUST_CLIMB_MOVES {
-            let centre = best;
-            for di in -1..=1 {
-                for da in -1..=1 {
-                    if di == 0 && da == 0 {
-                        continue;
-                    }
-                    let cup = CupOrientation {
-                        inclination_rad: (centre.cup.inclination_rad + di as f64 * h).clamp(i_lo, i_hi),
-                        anteversion_rad: (centre.cup.anteversion_rad + da as f64 * h).clamp(a_lo, a_hi),
-                    };
-                    if cup == centre.cup {
-                        continue;
-                    }
-                    evaluations += 1;
-                    let probability = search.probability(&cup);
-                    if probability > floor + ROBUST_TIE_PROBABILITY && probability >= best.probability {
-                        continue;
-                    }
-                    floor = floor.min(probability);
-                    let c = Candidate { cup, probability, margin: ranking.quantile(&cup, q, SEARCH_QUANTILE_TOLERANCE_RAD) };
-                    if beats(&c, &best, floor) {
-                        best = c;
-                    }
-                }
-            }
-            if best.cup == centre.cup {
-                break;
-            }
-        }
-    }
-    let risk = placement_risk(implant, motion, &best.cup, error, percentile_pct)?;
-    let (inclination_at_bound, anteversion_at_bound) = at_bounds(&best.cup);
-    Ok(RobustCup {
-        cup: best.cup,
-        risk,
-        tie_broken_by_margin: tied.len() > 1,
-        inclination_at_bound,
-        anteversion_at_bound,
-        evaluations,
-    })
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -922,5 +1154,44 @@ mod tests {
                 assert!((v - e[k]).abs() < 1e-14, "{t} {k}: {v} vs {}", e[k]);
             }
         }
+    }
+
+    /// The quantile's pruned lines ([`binding_instants`]) give the same CDF as every instant, to
+    /// the bit, for every threshold of their range.
+    #[test]
+    fn binding_instants_change_no_bit_of_the_cdf() {
+        let implant = Implant::default();
+        let n = 61;
+        let time: Vec<f64> = (0..n).map(|k| k as f64 * 0.05).collect();
+        let hip: Vec<f64> = (0..n).map(|k| (-12.0 + 120.0 * (k as f64 / (n - 1) as f64)).to_radians()).collect();
+        let motion = HipMotion::from_hip_flexion(time, hip).unwrap();
+        let errors = [
+            PlacementError::default(),
+            PlacementError { correlation: 0.5, bias_anteversion_deg: 4.0, ..PlacementError::default() },
+            PlacementError { sd_anteversion_deg: 0.0, ..PlacementError::default() },
+            PlacementError { sd_anteversion_deg: 0.0, sd_stem_deg: 0.0, ..PlacementError::default() },
+        ];
+        let mut pruned_lines = 0;
+        for error in errors {
+            let mut g = Integrator::new(&implant, &motion, &error, FINE);
+            for (inc, ant) in [(42.0f64, 23.0f64), (38.0, 8.0), (47.0, 40.0)] {
+                let cup = CupOrientation::from_degrees(inc, ant);
+                let centre = g.mean_min_aid(&cup);
+                let (a, b) = (centre - 20f64.to_radians(), centre);
+                let range = (g.threshold(a).unwrap(), g.threshold(b).unwrap());
+                for k in 1..40 {
+                    let c = a + (b - a) * k as f64 / 40.0;
+                    let full = g.cdf(&cup, c);
+                    let fast = g.cdf_within(&cup, c, Some(range));
+                    assert_eq!(full.to_bits(), fast.to_bits(), "{error:?} {inc}/{ant} c {c}: {full} vs {fast}");
+                }
+                for line in g.lines.values() {
+                    if let Some((_, kept)) = line.binding.borrow().as_ref() {
+                        pruned_lines += usize::from(kept.len() < line.sinusoids.len());
+                    }
+                }
+            }
+        }
+        assert!(pruned_lines > 100, "the pruning must drop instants ({pruned_lines} lines pruned)");
     }
 }

@@ -8,7 +8,7 @@ use super::motion::HipMotion;
 use super::optimise::{optimise_cup, OptimiserSettings};
 use super::orientation::CupOrientation;
 use super::placement::{combined_anteversion, CombinedAnteversion, PlacementError, Technique};
-use super::risk::{placement_risk, robust_cup, PlacementRisk};
+use super::risk::{PlacementRisk, RiskEngine};
 use crate::error::InputError;
 
 /// The stems of the femur-first table (deg): 0–30° in 5° steps (the usual range of cementless
@@ -118,14 +118,32 @@ pub fn analyse_placement(
     request: &PlacementRequest,
 ) -> Result<PlacementAnalysis, InputError> {
     request.validate()?;
+    let mut engine = RiskEngine::new(implant, motion, &request.error)?;
+    analyse_placement_with(&mut engine, implant, motion, settings, manual, request)
+}
+
+/// [`analyse_placement`] on an engine built for `implant`, `motion` and `request.error` (the
+/// placement view shares it with the probability map).
+pub fn analyse_placement_with(
+    engine: &mut RiskEngine,
+    implant: &Implant,
+    motion: &HipMotion,
+    settings: &OptimiserSettings,
+    manual: Option<&CupOrientation>,
+    request: &PlacementRequest,
+) -> Result<PlacementAnalysis, InputError> {
+    request.validate()?;
+    if engine.error() != &request.error {
+        return Err(InputError::new("placement", "the risk engine was built for another placement error"));
+    }
     let e = &request.error;
     let q = request.percentile_pct;
     let stem_deg = implant.stem_anteversion_rad.to_degrees();
     let rec = optimise_cup(implant, motion, settings)?;
-    let nominal_risk = placement_risk(implant, motion, &rec.cup, e, q)?;
-    let robust = robust_cup(implant, motion, e, settings, q)?;
+    let nominal_risk = engine.risk(&rec.cup, q)?;
+    let robust = engine.robust_cup(settings, &rec, q)?;
     let manual = match manual {
-        Some(cup) => Some(cup_risk(cup, &placement_risk(implant, motion, cup, e, q)?, stem_deg)),
+        Some(cup) => Some(cup_risk(cup, &engine.risk(cup, q)?, stem_deg)),
         None => None,
     };
     let distance_deg = super::geometry::angle_between(&rec.cup.axis(), &robust.cup.axis()).to_degrees();

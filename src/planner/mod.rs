@@ -15,6 +15,7 @@ pub mod analysis;
 pub mod export;
 pub mod request;
 pub mod schema;
+pub mod schema_placement;
 pub mod session;
 
 pub use analysis::{analyse_cup, MAP_ANTEVERSION_RANGE_DEG, MAP_INCLINATION_RANGE_DEG, MAP_STEP_DEG, STEM_SENSITIVITY_STEP_DEG};

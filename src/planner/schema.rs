@@ -150,6 +150,8 @@ pub struct InputSchema {
     pub legacy_sitting_knee_deg: f64,
     /// ΔSS below which a spine counts as stiff (Fig. 14), °.
     pub stiff_delta_ss_deg: f64,
+    /// The placement-error inputs (not part of a plan request; src/planner/schema_placement.rs).
+    pub placement: super::schema_placement::PlacementSchema,
 }
 
 fn closed((min, max): (f64, f64)) -> Range {
@@ -269,6 +271,7 @@ impl InputSchema {
             },
             legacy_sitting_knee_deg: LEGACY_SITTING_KNEE_DEG,
             stiff_delta_ss_deg: STIFF_DELTA_SACRAL_SLOPE_DEG,
+            placement: super::schema_placement::placement_schema(),
         }
     }
 

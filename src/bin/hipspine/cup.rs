@@ -12,7 +12,7 @@ use hipspine::implant::{
     OrientationGrid,
 };
 use crate::radiograph_args::{fit_from_args, fit_json, fit_line};
-use hipspine::activity::cup::{optimise_cup_for_activities, ActivityInstant};
+use hipspine::activity::cup::{optimise_cup_for_activities, union_motion, ActivityInstant};
 use hipspine::activity::table::{activity_table, motions as activity_motions, solve_all};
 use hipspine::activity::{delta_ss_deg, Activity};
 use hipspine::implant::Implant;
@@ -64,7 +64,7 @@ pub fn run_aid(raw: &[String]) -> Result<(), String> {
     let ant = args.field(&schema, "cup_anteversion_deg", schema.clinical.anteversion_deg)?;
     let as_json = args.flag("json");
     let implant = implant_from_args(&args, &schema)?;
-    let placement = placement_from_args(&args)?;
+    let placement = placement_from_args(&args, &schema)?;
     let (r, knee, fit) = simulate(&args, &schema)?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
     let cup = CupOrientation::from_degrees(inc, ant);
@@ -147,12 +147,9 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     let (lo, hi) = inclination_range(&args, &schema)?;
     let as_json = args.flag("json");
     let implant = implant_from_args(&args, &schema)?;
-    let placement = placement_from_args(&args)?;
+    let placement = placement_from_args(&args, &schema)?;
     if let Some(list) = activities_from_args(&args)? {
-        if placement.is_some() {
-            return Err("`--technique` (placement error) is not yet combined with `--activities`: give one of them".into());
-        }
-        return optimize_cup_for_activities(&args, &schema, &list, &implant, (lo, hi), as_json);
+        return optimize_cup_for_activities(&args, &schema, &list, &implant, (lo, hi), placement.as_ref(), as_json);
     }
     let (r, knee, fit) = simulate(&args, &schema)?;
     let motion = r.hip_motion().map_err(|e| e.to_string())?;
@@ -206,12 +203,7 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
             }
         }
         if let Some(a) = &analysis {
-            o.insert("technique".into(), a.technique.name().into());
-            o.insert("impingement_probability".into(), a.nominal.impingement_probability.into());
-            o.insert("robust_inclination_deg".into(), a.robust.inclination_deg.into());
-            o.insert("robust_anteversion_deg".into(), a.robust.anteversion_deg.into());
-            o.insert("robust_impingement_probability".into(), a.robust.impingement_probability.into());
-            o.insert("placement".into(), serde_json::to_value(a).map_err(|e| e.to_string())?);
+            placement_json(o, a)?;
         }
         return json(&v);
     }
@@ -262,13 +254,16 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
 }
 
 /// `hipspine optimize-cup --activities LIST`: Eq. (11) over the union of the activities' motions,
-/// the binding activity and instant on each rim side, and each activity's own optimum.
+/// the binding activity and instant on each rim side, and each activity's own optimum; with
+/// `--technique`, the placement-error analysis on that union motion (the cup must survive every
+/// chosen activity, so P(impingement) counts a placement as impinging if any activity impinges).
 fn optimize_cup_for_activities(
     args: &Args,
     schema: &InputSchema,
     list: &[Activity],
     implant: &Implant,
     (lo, hi): (f64, f64),
+    placement: Option<&hipspine::implant::PlacementRequest>,
     as_json: bool,
 ) -> Result<(), String> {
     let task = task_from_args(args)?;
@@ -287,6 +282,13 @@ fn optimize_cup_for_activities(
     let motions = activity_motions(&sols).map_err(|e| e.to_string())?;
     let err = |e: hipspine::InputError| e.to_string();
     let u = optimise_cup_for_activities(implant, &motions, &OptimiserSettings::with_inclination_range_deg(lo, hi)).map_err(err)?;
+    let analysis = match placement {
+        Some(p) => {
+            let (union, _) = union_motion(&motions).map_err(err)?;
+            Some(analyse_placement(implant, &union, &OptimiserSettings::with_inclination_range_deg(lo, hi), None, p).map_err(err)?)
+        }
+        None => None,
+    };
     let two = optimise_cup_for_activities(implant, &motions, &OptimiserSettings::two_angle_clinical_box()).map_err(err)?;
     let delta_ss = delta_ss_deg(&scenario, &settings).map_err(err)?;
     let category = classify_patient(&scenario.spine(), delta_ss.to_radians()).map_err(err)?;
@@ -310,7 +312,7 @@ fn optimize_cup_for_activities(
                     "min_aid_on_union_deg": p.min_aid_on_union_deg, "peak_hip_flexion_deg": p.peak_hip_flexion_deg, "status": p.status})
             })
             .collect();
-        return json(&serde_json::json!({
+        let mut v = serde_json::json!({
             "activities": names, "scenario": scenario.name, "scenario_inputs": scenario, "status": status,
             "sitting_knee_deg": settings.sitting_knee_deg, "task": task, "implant": implant_json(implant),
             "inclination_range_deg": [lo, hi],
@@ -332,7 +334,11 @@ fn optimize_cup_for_activities(
             "category": category.label_with_sacrum(),
             "delta_ss_deg": delta_ss, "peak_hip_flexion_deg": peak,
             "per_activity": per,
-        }));
+        });
+        if let Some(a) = &analysis {
+            placement_json(v.as_object_mut().expect("an object"), a)?;
+        }
+        return json(&v);
     }
     println!("Activities {} for scenario {} ({status}), patient category {}", names.join(", "), scenario.name, category.label_with_sacrum());
     println!("{}", inputs_line(implant, settings.sitting_knee_deg));
@@ -370,6 +376,21 @@ fn optimize_cup_for_activities(
         );
     }
     println!("(on union: that activity's own optimum evaluated over all the chosen activities)");
+    if let Some(a) = &analysis {
+        println!("\nPlacement error over the union of the activities (a placement impinges if any activity impinges):");
+        print_placement(a);
+    }
+    Ok(())
+}
+
+/// The placement keys of `optimize-cup --json` (the same with and without `--activities`).
+fn placement_json(o: &mut serde_json::Map<String, serde_json::Value>, a: &hipspine::implant::PlacementAnalysis) -> Result<(), String> {
+    o.insert("technique".into(), a.technique.name().into());
+    o.insert("impingement_probability".into(), a.nominal.impingement_probability.into());
+    o.insert("robust_inclination_deg".into(), a.robust.inclination_deg.into());
+    o.insert("robust_anteversion_deg".into(), a.robust.anteversion_deg.into());
+    o.insert("robust_impingement_probability".into(), a.robust.impingement_probability.into());
+    o.insert("placement".into(), serde_json::to_value(a).map_err(|e| e.to_string())?);
     Ok(())
 }
 
