@@ -22,8 +22,9 @@
 //! and one with half the nodes (lattice SD·2/3, 7-point Gauss–Hermite), plus 10⁻⁶ for the
 //! truncated inclination tails (2Φ(−5) = 5.7·10⁻⁷). tests/placement_error.rs checks it against
 //! 10⁶-sample Monte Carlo. The percentile margin solves CDF(c) = q for c, where CDF(c) is the
-//! same integral with the threshold cos(limit − c); it is exact to 10⁻⁷ rad in c given the
-//! quadrature.
+//! same integral with the threshold cos(limit − c), by a bracketed Newton iteration on the exact
+//! derivative (each safe-set endpoint moves with the threshold as 1/(R√(1 − k²))); it is exact
+//! to 10⁻⁷ rad in c given the quadrature.
 //!
 //! Reproducibility: every transcendental function here is the `libm` crate's (a port of musl's
 //! libm, the same code natively and in wasm), the evaluation order is fixed (no hash maps, no
@@ -52,14 +53,13 @@ pub const PROBABILITY_ERROR_FLOOR: f64 = 1e-6;
 pub const ROBUST_TIE_PROBABILITY: f64 = PROBABILITY_ERROR_FLOOR;
 /// Step of the robust search's grid (deg).
 pub const ROBUST_GRID_STEP_DEG: f64 = 1.0;
-/// At most this many moves of the margin hill-climb among tied grid neighbours.
-const ROBUST_CLIMB_MOVES: usize = 6;
 /// The reported margin is solved to this (rad, 5.7e-6°); the robust search compares margins
 /// solved to [`SEARCH_QUANTILE_TOLERANCE_RAD`] (0.006°).
 const QUANTILE_TOLERANCE_RAD: f64 = 1e-7;
 const SEARCH_QUANTILE_TOLERANCE_RAD: f64 = 1e-4;
-/// At most this many tied grid points get their percentile margin computed (evenly strided).
-const MAX_TIE_CANDIDATES: usize = 24;
+/// At most this many tied cups get their percentile margin computed: those whose mean
+/// placement has the largest min AID (and the nominal cup, if tied).
+const MAX_TIE_CANDIDATES: usize = 6;
 
 #[derive(Clone, Copy, Debug)]
 struct Quadrature {
@@ -196,52 +196,6 @@ struct Line {
     axis: Axis,
     sinusoids: Vec<(f64, f64, f64)>,
     safe: Intervals,
-    /// The instants that can bind for thresholds in a range (the range, the instants): see
-    /// [`binding_instants`]. The quantile's search keeps it for its bracket.
-    binding: std::cell::RefCell<Option<((f64, f64), Vec<(f64, f64, f64)>)>>,
-}
-
-/// Whether every interval of `set` lies inside one of `pieces`.
-fn covers(pieces: &[(f64, f64)], set: &[(f64, f64)]) -> bool {
-    set.iter().all(|&(lo, hi)| pieces.iter().any(|&(plo, phi)| plo <= lo && hi <= phi))
-}
-
-/// The instants of a line that can shape its safe set for any threshold τ in [τ_lo, τ_hi]; the
-/// others may be dropped without changing the safe set at any such τ, to the bit.
-///
-/// An instant's safe arc A(τ) shrinks as τ grows (its half-width π/2 − asin((τ − C)/R)). Kept
-/// instants K start with those whose arcs give an endpoint of the whole safe set at τ_lo; an
-/// instant u is dropped when A_u(τ_hi) covers S = ∩_K A(τ_lo) ∩ window. Then for τ in the range
-/// A_u(τ) ⊇ A_u(τ_hi) ⊇ S ⊇ ∩_K A(τ), so u never cuts the intersection; S only shrinks as K
-/// grows, so an earlier drop stays valid. The intersection's endpoints are the kept arcs'
-/// endpoints, computed as before: the same bits.
-fn binding_instants(axis: Axis, sinusoids: &[(f64, f64, f64)], tau_lo: f64, tau_hi: f64) -> Vec<(f64, f64, f64)> {
-    let window = axis.window();
-    let full = safe_set(axis, sinusoids, tau_lo);
-    let ends: Vec<f64> = full.iter().flat_map(|&(lo, hi)| [lo, hi]).filter(|&e| e != window.0 && e != window.1).collect();
-    let mut kept = Vec::new();
-    let mut rest = Vec::new();
-    for &(r, psi, c) in sinusoids {
-        let (pieces, count) = arc_pieces(r, psi, tau_lo - c, window);
-        if pieces[..count].iter().any(|&(lo, hi)| ends.contains(&lo) || ends.contains(&hi)) {
-            kept.push((r, psi, c));
-        } else {
-            rest.push((r, psi, c));
-        }
-    }
-    let mut set = safe_set(axis, &kept, tau_lo);
-    let mut next = Vec::with_capacity(4);
-    for (r, psi, c) in rest {
-        let (hp, hc) = arc_pieces(r, psi, tau_hi - c, window);
-        if covers(&hp[..hc], &set) {
-            continue;
-        }
-        kept.push((r, psi, c));
-        let (lp, lc) = arc_pieces(r, psi, tau_lo - c, window);
-        intersect_into(&set, &lp[..lc], &mut next);
-        std::mem::swap(&mut set, &mut next);
-    }
-    kept
 }
 
 /// The coordinates inside `window` (length < 2π) where R sin(x + ψ) > threshold: at most two
@@ -328,6 +282,64 @@ fn impinging_mass(safe: &[(f64, f64)], mean: f64, sd: f64) -> f64 {
         prev = hi;
     }
     mass + gauss_mass((prev - mean) / sd, f64::INFINITY)
+}
+
+/// [`safe_set`] with each endpoint's derivative with respect to τ: (lo, dlo/dτ, hi, dhi/dτ); 0
+/// where the window clips. An arc's half-width π/2 − asin(k), k = (τ − C)/R, has the derivative
+/// −1/(R√(1 − k²)). The endpoints are [`safe_set`]'s, to the bit.
+fn safe_set_slopes(axis: Axis, sinusoids: &[(f64, f64, f64)], tau: f64) -> Vec<(f64, f64, f64, f64)> {
+    let window = axis.window();
+    let mut set = Vec::with_capacity(4);
+    set.push((window.0, 0.0, window.1, 0.0));
+    let mut next = Vec::with_capacity(4);
+    for &(r, psi, c) in sinusoids {
+        let (pieces, count) = arc_pieces(r, psi, tau - c, window);
+        let k = (tau - c) / r;
+        let dhalf = if r > 1e-300 && k > -1.0 && k < 1.0 { -1.0 / (r * libm::sqrt(1.0 - k * k)) } else { 0.0 };
+        next.clear();
+        let (mut i, mut j) = (0, 0);
+        while i < set.len() && j < count {
+            let (alo, adlo, ahi, adhi) = set[i];
+            let (blo, bhi) = pieces[j];
+            let bdlo = if blo == window.0 { 0.0 } else { -dhalf };
+            let bdhi = if bhi == window.1 { 0.0 } else { dhalf };
+            let (lo, dlo) = if blo > alo { (blo, bdlo) } else { (alo, adlo) };
+            let (hi, dhi) = if bhi < ahi { (bhi, bdhi) } else { (ahi, adhi) };
+            if lo < hi {
+                next.push((lo, dlo, hi, dhi));
+            }
+            if ahi < bhi {
+                i += 1;
+            } else {
+                j += 1;
+            }
+        }
+        std::mem::swap(&mut set, &mut next);
+        if set.is_empty() {
+            break;
+        }
+    }
+    set
+}
+
+/// [`impinging_mass`] (the same bits) and its derivative with respect to τ.
+fn impinging_mass_slope(safe: &[(f64, f64, f64, f64)], mean: f64, sd: f64) -> (f64, f64) {
+    if sd == 0.0 {
+        return (if safe.iter().any(|&(lo, _, hi, _)| mean > lo && mean < hi) { 0.0 } else { 1.0 }, 0.0);
+    }
+    let density = |x: f64| {
+        let z = (x - mean) / sd;
+        libm::exp(-0.5 * z * z) / (sd * libm::sqrt(TAU))
+    };
+    let mut mass = 0.0;
+    let mut slope = 0.0;
+    let mut prev = f64::NEG_INFINITY;
+    for &(lo, dlo, hi, dhi) in safe {
+        mass += gauss_mass((prev - mean) / sd, (lo - mean) / sd);
+        slope += density(lo) * dlo - density(hi) * dhi;
+        prev = hi;
+    }
+    (mass + gauss_mass((prev - mean) / sd, f64::INFINITY), slope)
 }
 
 fn sinusoid(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
@@ -458,39 +470,42 @@ impl Integrator {
                 })
                 .collect();
             let safe = safe_set(self.axis, &sinusoids, self.tau0);
-            self.lines.insert(key, Line { axis: self.axis, sinusoids, safe, binding: Default::default() });
+            self.lines.insert(key, Line { axis: self.axis, sinusoids, safe });
         }
         &self.lines[&key]
     }
 
     /// Σ over the quadrature nodes of weight × f(line, mean and SD along the line).
     fn integrate(&mut self, planned: &CupOrientation, mut f: impl FnMut(&Line, f64, f64) -> f64) -> f64 {
+        let mut total = 0.0;
+        self.integrate_with(planned, |w, line, mean, sd| total += w * f(line, mean, sd));
+        total
+    }
+
+    /// Calls `f(weight, line, mean, sd)` for every quadrature node, in a fixed order.
+    fn integrate_with(&mut self, planned: &CupOrientation, mut f: impl FnMut(f64, &Line, f64, f64)) {
         let mean_inc = planned.inclination_rad + self.bias_inc;
         let mean_ant = planned.anteversion_rad + self.bias_ant;
         match self.axis {
             Axis::Inclination => {
                 let (sd, stem) = (self.sd_inc, self.planned_stem);
-                f(self.line(mean_ant, stem), mean_inc, sd)
+                f(1.0, self.line(mean_ant, stem), mean_inc, sd);
             }
             Axis::Stem => {
                 let (sd, stem) = (self.sd_stem, self.planned_stem);
-                let mut total = 0.0;
                 for (inc, w) in self.inclination_nodes(planned.inclination_rad) {
-                    total += w * f(self.line(inc, mean_ant), stem, sd);
+                    f(w, self.line(inc, mean_ant), stem, sd);
                 }
-                total
             }
             Axis::Anteversion => {
-                let mut total = 0.0;
                 let sd = self.sd_ant_given_inc;
                 for (inc, w_inc) in self.inclination_nodes(planned.inclination_rad) {
                     let shift = if self.sd_inc > 0.0 { self.rho * self.sd_ant * (inc - mean_inc) / self.sd_inc } else { 0.0 };
                     for k in 0..self.stems.len() {
                         let (stem, w_stem) = self.stems[k];
-                        total += w_inc * w_stem * f(self.line(inc, stem), mean_ant + shift, sd);
+                        f(w_inc * w_stem, self.line(inc, stem), mean_ant + shift, sd);
                     }
                 }
-                total
             }
         }
     }
@@ -557,7 +572,7 @@ impl Integrator {
 
     /// P(min AID ≤ c) for a planned cup (c in rad).
     fn cdf(&mut self, planned: &CupOrientation, c: f64) -> f64 {
-        self.cdf_within(planned, c, None)
+        self.cdf_slope(planned, c).0
     }
 
     /// The threshold cos(limit − c) of P(min AID ≤ c), or the answer itself (0 or 1) when the
@@ -573,31 +588,27 @@ impl Integrator {
         }
     }
 
-    /// [`Integrator::cdf`]; with `range` = (τ_lo, τ_hi) holding this c's threshold, each line
-    /// uses only its [`binding_instants`] for that range (the same value, fewer arcs).
-    fn cdf_within(&mut self, planned: &CupOrientation, c: f64, range: Option<(f64, f64)>) -> f64 {
+    /// P(min AID ≤ c) and its derivative with respect to c (the density of the min AID at c):
+    /// each safe set's endpoints move with the threshold τ = cos(limit − c), dτ/dc = sin(limit − c).
+    fn cdf_slope(&mut self, planned: &CupOrientation, c: f64) -> (f64, f64) {
         let tau = match self.threshold(c) {
             Ok(t) => t,
-            Err(p) => return p,
+            Err(p) => return (p, 0.0),
         };
-        let p = self.integrate(planned, |line, mean, sd| match range {
-            Some((lo, hi)) if lo <= tau && tau <= hi => {
-                let mut cache = line.binding.borrow_mut();
-                if cache.as_ref().is_none_or(|(r, _)| *r != (lo, hi)) {
-                    *cache = Some(((lo, hi), binding_instants(line.axis, &line.sinusoids, lo, hi)));
-                }
-                let kept = &cache.as_ref().expect("just set").1;
-                impinging_mass(&safe_set(line.axis, kept, tau), mean, sd)
-            }
-            _ => impinging_mass(&safe_set(line.axis, &line.sinusoids, tau), mean, sd),
+        let (mut p, mut dp) = (0.0, 0.0);
+        self.integrate_with(planned, |w, line, mean, sd| {
+            let (m, d) = impinging_mass_slope(&safe_set_slopes(line.axis, &line.sinusoids, tau), mean, sd);
+            p += w * m;
+            dp += w * d;
         });
-        p.clamp(0.0, 1.0)
+        (p.clamp(0.0, 1.0), dp * libm::sin(self.limit - c))
     }
 
-    /// The `q`-quantile (0 < q < 1) of the min AID (rad): the smallest c with CDF(c) ≥ q, by
-    /// the Illinois variant of regula falsi, bracketed (a bisection when it stalls), to `tol`
-    /// rad. The first bracket is [F̄ − 20°, F̄] around the min AID F̄ of the mean placement
-    /// (widened to the whole range when it does not hold the quantile).
+    /// The `q`-quantile (0 < q < 1) of the min AID (rad): c with CDF(c) = q, by Newton's method
+    /// on the CDF with its exact derivative ([`Integrator::cdf_slope`]), kept inside a bracket
+    /// (a bisection when a step would leave it or the density vanishes), to `tol` rad. The first
+    /// bracket is [F̄ − 20°, F̄] around the min AID F̄ of the mean placement (widened to the whole
+    /// range when it does not hold the quantile); the first point is its regula-falsi point.
     fn quantile(&mut self, planned: &CupOrientation, q: f64, tol: f64) -> f64 {
         let centre = self.mean_min_aid(planned);
         let (mut a, mut b) = (centre - 20f64.to_radians(), centre);
@@ -608,40 +619,30 @@ impl Integrator {
         if fb < 0.0 {
             (b, fb) = (self.limit, 1.0 - q);
         }
-        // every later c lies inside (a, b): its threshold inside [τ(a), τ(b)]
-        let range = match (self.threshold(a), self.threshold(b)) {
-            (Ok(lo), Ok(hi)) if lo <= hi => Some((lo, hi)),
-            _ => None,
-        };
-        let mut side = 0;
-        let mut width = b - a;
-        for it in 0..200 {
+        let mut c = if fb - fa > 0.0 { (a * fb - b * fa) / (fb - fa) } else { 0.5 * (a + b) };
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        for _ in 0..200 {
+            let (p, dp) = self.cdf_slope(planned, c);
+            let f = p - q;
+            if f >= 0.0 {
+                b = c;
+            } else {
+                a = c;
+            }
             if b - a <= tol {
                 break;
             }
-            // regula falsi (Illinois); a bisection when three steps have not halved the bracket
-            let stalled = it % 3 == 2 && b - a > 0.5 * width;
-            if it % 3 == 2 {
-                width = b - a;
+            let next = if dp > 0.0 { c - f / dp } else { f64::NAN };
+            if !(next > a && next < b) {
+                c = 0.5 * (a + b);
+                continue;
             }
-            let c = if stalled || fb - fa <= 0.0 { 0.5 * (a + b) } else { (a * fb - b * fa) / (fb - fa) };
-            let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
-            let fc = self.cdf_within(planned, c, range) - q;
-            if fc >= 0.0 {
-                b = c;
-                fb = fc;
-                if side == 1 {
-                    fa *= 0.5;
-                }
-                side = 1;
-            } else {
-                a = c;
-                fa = fc;
-                if side == -1 {
-                    fb *= 0.5;
-                }
-                side = -1;
+            if (next - c).abs() <= tol {
+                return next;
             }
+            c = next;
         }
         b
     }
@@ -852,52 +853,20 @@ impl RiskEngine {
             _ => a.probability < b.probability,
         };
         let mut best = tied[0];
-        if tied.len() == 1 {
-            // nothing to break
-        } else {
-            // margins on an evenly strided subset of the tied cups (and the nominal one), then
-            // a hill-climb over the tied grid neighbours towards a larger margin
-            let stride = tied.len().div_ceil(MAX_TIE_CANDIDATES).max(1);
-            let mut seeds: Vec<usize> = tied.iter().copied().step_by(stride).collect();
+        if tied.len() > 1 {
+            // the percentile margins of the tied cups whose mean placement keeps the largest
+            // min AID (a free proxy of the margin), and of the nominal cup if it ties
+            let mut by_proxy: Vec<(f64, usize)> = tied.iter().map(|&k| (self.fine.mean_min_aid(&grid[k].cup), k)).collect();
+            by_proxy.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+            let mut seeds: Vec<usize> = by_proxy.iter().take(MAX_TIE_CANDIDATES).map(|&(_, k)| k).collect();
             if is_tied(&grid[nominal_k]) && !seeds.contains(&nominal_k) {
                 seeds.push(nominal_k);
             }
-            for &k in &seeds {
+            for (n, &k) in seeds.iter().enumerate() {
                 let m = self.ranking_margin(&grid[k].cup, q);
                 grid[k].margin = Some(m);
-                if k != best && (grid[best].margin.is_none() || better(&grid[k], &grid[best])) {
+                if n == 0 || better(&grid[k], &grid[best]) {
                     best = k;
-                }
-            }
-            let ni = incs.len() as i64;
-            let nj = ants.len() as i64;
-            for _ in 0..ROBUST_CLIMB_MOVES {
-                if best == nominal_k {
-                    break;
-                }
-                let centre = best;
-                let (ci, cj) = ((centre % incs.len()) as i64, (centre / incs.len()) as i64);
-                for dj in -1..=1i64 {
-                    for di in -1..=1i64 {
-                        let (i, j) = (ci + di, cj + dj);
-                        if (di == 0 && dj == 0) || i < 0 || j < 0 || i >= ni || j >= nj {
-                            continue;
-                        }
-                        let k = (j * ni + i) as usize;
-                        if !is_tied(&grid[k]) {
-                            continue;
-                        }
-                        if grid[k].margin.is_none() {
-                            let m = self.ranking_margin(&grid[k].cup, q);
-                            grid[k].margin = Some(m);
-                        }
-                        if better(&grid[k], &grid[best]) {
-                            best = k;
-                        }
-                    }
-                }
-                if best == centre {
-                    break;
                 }
             }
         }
@@ -970,8 +939,8 @@ struct Candidate {
 /// same box as Eq. 11's nominal optimum), ties broken by the margin at `percentile_pct`. The
 /// candidates are a 1° grid over the box on the full rule (the map's) and Eq. (11)'s own cup;
 /// cups within [`ROBUST_TIE_PROBABILITY`] of the lowest probability and no riskier than Eq.
-/// (11)'s cup tie, and the larger margin (ranked on a cheaper rule, from an evenly strided
-/// subset, then a hill-climb over the tied grid neighbours) wins. The winner is reported on the
+/// (11)'s cup tie, and the larger margin (ranked on a cheaper rule, among the six tied cups whose
+/// mean placement keeps the largest min AID, and Eq. (11)'s cup if tied) wins. The winner is reported on the
 /// full rule and checked there against Eq. (11)'s cup, which it replaces if riskier: **the
 /// robust cup never risks more than the nominal one** under the same error
 /// (`robust_cup_never_risks_more_than_the_nominal_one`). Its resolution is the 1° grid, a
@@ -1156,10 +1125,10 @@ mod tests {
         }
     }
 
-    /// The quantile's pruned lines ([`binding_instants`]) give the same CDF as every instant, to
-    /// the bit, for every threshold of their range.
+    /// The CDF's derivative ([`Integrator::cdf_slope`]) against central differences, and its
+    /// value equal to [`impinging_mass`]'s sum to the bit.
     #[test]
-    fn binding_instants_change_no_bit_of_the_cdf() {
+    fn the_cdf_slope_matches_finite_differences() {
         let implant = Implant::default();
         let n = 61;
         let time: Vec<f64> = (0..n).map(|k| k as f64 * 0.05).collect();
@@ -1171,27 +1140,22 @@ mod tests {
             PlacementError { sd_anteversion_deg: 0.0, ..PlacementError::default() },
             PlacementError { sd_anteversion_deg: 0.0, sd_stem_deg: 0.0, ..PlacementError::default() },
         ];
-        let mut pruned_lines = 0;
         for error in errors {
             let mut g = Integrator::new(&implant, &motion, &error, FINE);
             for (inc, ant) in [(42.0f64, 23.0f64), (38.0, 8.0), (47.0, 40.0)] {
                 let cup = CupOrientation::from_degrees(inc, ant);
                 let centre = g.mean_min_aid(&cup);
-                let (a, b) = (centre - 20f64.to_radians(), centre);
-                let range = (g.threshold(a).unwrap(), g.threshold(b).unwrap());
-                for k in 1..40 {
-                    let c = a + (b - a) * k as f64 / 40.0;
-                    let full = g.cdf(&cup, c);
-                    let fast = g.cdf_within(&cup, c, Some(range));
-                    assert_eq!(full.to_bits(), fast.to_bits(), "{error:?} {inc}/{ant} c {c}: {full} vs {fast}");
-                }
-                for line in g.lines.values() {
-                    if let Some((_, kept)) = line.binding.borrow().as_ref() {
-                        pruned_lines += usize::from(kept.len() < line.sinusoids.len());
-                    }
+                for k in 1..12 {
+                    let c = centre - 20f64.to_radians() * k as f64 / 12.0;
+                    let (p, dp) = g.cdf_slope(&cup, c);
+                    let tau = libm::cos(g.limit - c);
+                    let direct = g.integrate(&cup, |line, mean, sd| impinging_mass(&safe_set(line.axis, &line.sinusoids, tau), mean, sd)).clamp(0.0, 1.0);
+                    assert_eq!(p.to_bits(), direct.to_bits(), "{error:?} {inc}/{ant} c {c}");
+                    let h = 1e-6;
+                    let fd = (g.cdf(&cup, c + h) - g.cdf(&cup, c - h)) / (2.0 * h);
+                    assert!((dp - fd).abs() <= 1e-4 * fd.abs().max(1.0), "{error:?} {inc}/{ant} c {c}: {dp} vs {fd}");
                 }
             }
         }
-        assert!(pruned_lines > 100, "the pruning must drop instants ({pruned_lines} lines pruned)");
     }
 }
