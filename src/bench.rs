@@ -125,7 +125,7 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
             let view = time_reps(now, 5, 1, || {
                 let Ok(mut engine) = crate::implant::RiskEngine::new(&implant, &motion, &request.error) else { return };
                 let p = engine.probability_map(&incs, &ants);
-                let a = crate::implant::uncertainty::analyse_placement_with(&mut engine, &implant, &motion, &OptimiserSettings::default(), Some(&manual), &request);
+                let a = crate::implant::uncertainty::analyse_placement_with(&mut engine, (&implant, &motion), (&OptimiserSettings::default(), Some(&manual), &request));
                 sink += p[0] + a.map(|a| a.robust.impingement_probability).unwrap_or(0.0);
             });
             out.push(Timing { name: format!("placement redraw (P map + robust cup + analysis), {}", technique.name()), median_ms: view, note: String::new() });

@@ -35,7 +35,7 @@ pub fn placement_view(
     let mut engine = RiskEngine::new(implant, motion, &request.error)?;
     let rad = |v: &[f64]| v.iter().map(|d| d.to_radians()).collect::<Vec<f64>>();
     let probability = engine.probability_map(&rad(&map.inclination_deg), &rad(&map.anteversion_deg));
-    let analysis = analyse_placement_with(&mut engine, implant, motion, settings, Some(manual), request)?;
+    let analysis = analyse_placement_with(&mut engine, (implant, motion), (settings, Some(manual), request))?;
     let mut plot = map.clone();
     plot.probability = Some(ProbabilityContours {
         label: request.technique.name().to_string(),

@@ -51,7 +51,10 @@ try {
 
   let native = null;
   try {
-    native = JSON.parse(execFileSync('cargo', ['run', '--quiet', '--release', '--bin', 'hipspine', '--', 'bench', '--json'], { encoding: 'utf8' }));
+    // HIPSPINE_BENCH_CLI=path: that binary's `bench --json` (say which build it is when quoting)
+    native = process.env.HIPSPINE_BENCH_CLI
+      ? JSON.parse(execFileSync(process.env.HIPSPINE_BENCH_CLI, ['bench', '--json'], { encoding: 'utf8' }))
+      : JSON.parse(execFileSync('cargo', ['run', '--quiet', '--release', '--bin', 'hipspine', '--', 'bench', '--json'], { encoding: 'utf8' }));
   } catch (e) { console.log('native bench failed:', e.message); }
 
   console.log('Page latency in headless Chromium (targets in brackets)');

@@ -61,8 +61,12 @@ function placementClearErrors() {
 }
 
 // Asks the worker for the analysis of the last converged plan with the panel's values.
+// Never while a plan is queued or being solved (page.busy): the worker runs one message at a
+// time, so the plan would wait for this analysis; the request is made once the plan is drawn.
 function placementRequest() {
   if (!placementBuild() || !page.lastGood || !page.lastGoodRequest || !worker) return;
+  if (page.busy) { placementState.deferred = true; return; }
+  placementState.deferred = false;
   placementClearErrors();
   const id = placementState.nextId++;
   placementState.latest = id;
@@ -85,7 +89,7 @@ function placementDraw() {
 window.onPlanRendered = (view) => {
   if (!placementBuild()) return;
   if (view === page.lastGood && placementState.forView === view && placementState.view) { placementDraw(); return; }
-  if (view === page.lastGood && placementState.forView !== view) placementRequest();
+  if (view === page.lastGood && (placementState.forView !== view || placementState.deferred)) placementRequest();
 };
 
 window.onPlacementMessage = (msg) => {

@@ -1125,21 +1125,26 @@ mod tests {
         }
     }
 
-    /// The CDF's derivative ([`Integrator::cdf_slope`]) against central differences, and its
-    /// value equal to [`impinging_mass`]'s sum to the bit.
-    #[test]
-    fn the_cdf_slope_matches_finite_differences() {
-        let implant = Implant::default();
+    /// A motion from −12° to 108° and errors along each line axis (anteversion, with correlation
+    /// and bias; stem; inclination).
+    fn cdf_cases() -> (Implant, HipMotion, [PlacementError; 4]) {
         let n = 61;
         let time: Vec<f64> = (0..n).map(|k| k as f64 * 0.05).collect();
         let hip: Vec<f64> = (0..n).map(|k| (-12.0 + 120.0 * (k as f64 / (n - 1) as f64)).to_radians()).collect();
-        let motion = HipMotion::from_hip_flexion(time, hip).unwrap();
         let errors = [
             PlacementError::default(),
             PlacementError { correlation: 0.5, bias_anteversion_deg: 4.0, ..PlacementError::default() },
             PlacementError { sd_anteversion_deg: 0.0, ..PlacementError::default() },
             PlacementError { sd_anteversion_deg: 0.0, sd_stem_deg: 0.0, ..PlacementError::default() },
         ];
+        (Implant::default(), HipMotion::from_hip_flexion(time, hip).unwrap(), errors)
+    }
+
+    /// The CDF's derivative ([`Integrator::cdf_slope`]) against central differences, and its
+    /// value equal to [`impinging_mass`]'s sum to the bit.
+    #[test]
+    fn the_cdf_slope_matches_finite_differences() {
+        let (implant, motion, errors) = cdf_cases();
         for error in errors {
             let mut g = Integrator::new(&implant, &motion, &error, FINE);
             for (inc, ant) in [(42.0f64, 23.0f64), (38.0, 8.0), (47.0, 40.0)] {

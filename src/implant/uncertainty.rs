@@ -119,18 +119,15 @@ pub fn analyse_placement(
 ) -> Result<PlacementAnalysis, InputError> {
     request.validate()?;
     let mut engine = RiskEngine::new(implant, motion, &request.error)?;
-    analyse_placement_with(&mut engine, implant, motion, settings, manual, request)
+    analyse_placement_with(&mut engine, (implant, motion), (settings, manual, request))
 }
 
 /// [`analyse_placement`] on an engine built for `implant`, `motion` and `request.error` (the
 /// placement view shares it with the probability map).
 pub fn analyse_placement_with(
     engine: &mut RiskEngine,
-    implant: &Implant,
-    motion: &HipMotion,
-    settings: &OptimiserSettings,
-    manual: Option<&CupOrientation>,
-    request: &PlacementRequest,
+    (implant, motion): (&Implant, &HipMotion),
+    (settings, manual, request): (&OptimiserSettings, Option<&CupOrientation>, &PlacementRequest),
 ) -> Result<PlacementAnalysis, InputError> {
     request.validate()?;
     if engine.error() != &request.error {

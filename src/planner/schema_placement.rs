@@ -33,32 +33,42 @@ pub struct PlacementSchema {
 pub(super) fn placement_schema() -> PlacementSchema {
     let preset = PlacementRequest::default();
     let e = &preset.error;
-    let f = |name, path, flag, unit, (min, max): (f64, f64), default, step, label, help: &str| Field {
-        name,
-        path,
+    // what every placement entry shares; each entry below sets the rest
+    let template = Field {
+        name: "",
+        path: "error",
         section: "placement",
-        flag,
-        unit,
-        range: Range::Closed { min, max },
+        flag: "",
+        unit: "deg",
+        range: Range::Closed { min: 0.0, max: 0.0 },
         rule: None,
         integer: false,
         optional: false,
-        default,
-        step,
+        default: 0.0,
+        step: 0.1,
         control: Control::Number,
-        label,
-        help: help.to_string(),
+        label: "",
+        help: String::new(),
     };
-    let deg = "deg";
+    let f = |(name, flag, (min, max), default, label, help): (&'static str, &'static str, (f64, f64), f64, &'static str, &str)| Field {
+        range: Range::Closed { min, max },
+        help: help.to_string(),
+        ..Field { name, flag, default, label, ..template.clone() }
+    };
     PlacementSchema {
         fields: vec![
-            f("sd_inclination_deg", "error", "sd-inclination", deg, SD_INCLINATION_RANGE_DEG, e.sd_inclination_deg, 0.1, "SD inclination (°)", "Scatter of the achieved radiographic inclination about the plan."),
-            f("sd_anteversion_deg", "error", "sd-anteversion", deg, SD_ANTEVERSION_RANGE_DEG, e.sd_anteversion_deg, 0.1, "SD anteversion (°)", "Scatter of the achieved radiographic anteversion about the plan."),
-            f("sd_stem_deg", "error", "sd-stem", deg, SD_STEM_RANGE_DEG, e.sd_stem_deg, 0.1, "SD stem anteversion (°)", "Scatter of the stem's anteversion (cup first); 0 when the femur is prepared first."),
-            f("bias_inclination_deg", "error", "bias-inclination", deg, BIAS_RANGE_DEG, e.bias_inclination_deg, 0.1, "Bias inclination (°)", "Mean error, achieved − planned (a surgeon's or a setup's own)."),
-            f("bias_anteversion_deg", "error", "bias-anteversion", deg, BIAS_RANGE_DEG, e.bias_anteversion_deg, 0.1, "Bias anteversion (°)", "Mean error, achieved − planned."),
-            f("correlation", "error", "correlation", "", CORRELATION_RANGE, e.correlation, 0.05, "Correlation", "Correlation of the inclination and anteversion errors."),
-            f("percentile_pct", "", "percentile", "%", PERCENTILE_RANGE_PCT, DEFAULT_PERCENTILE_PCT, 0.5, "Margin percentile (%)", "The AID margin that this % of placements fall below."),
+            f(("sd_inclination_deg", "sd-inclination", SD_INCLINATION_RANGE_DEG, e.sd_inclination_deg, "SD inclination (°)", "Scatter of the achieved radiographic inclination about the plan.")),
+            f(("sd_anteversion_deg", "sd-anteversion", SD_ANTEVERSION_RANGE_DEG, e.sd_anteversion_deg, "SD anteversion (°)", "Scatter of the achieved radiographic anteversion about the plan.")),
+            f(("sd_stem_deg", "sd-stem", SD_STEM_RANGE_DEG, e.sd_stem_deg, "SD stem anteversion (°)", "Scatter of the stem's anteversion (cup first); 0 when the femur is prepared first.")),
+            f(("bias_inclination_deg", "bias-inclination", BIAS_RANGE_DEG, e.bias_inclination_deg, "Bias inclination (°)", "Mean error, achieved − planned (a surgeon's or a setup's own).")),
+            f(("bias_anteversion_deg", "bias-anteversion", BIAS_RANGE_DEG, e.bias_anteversion_deg, "Bias anteversion (°)", "Mean error, achieved − planned.")),
+            Field { unit: "", step: 0.05, ..f(("correlation", "correlation", CORRELATION_RANGE, e.correlation, "Correlation", "Correlation of the inclination and anteversion errors.")) },
+            Field {
+                path: "",
+                unit: "%",
+                step: 0.5,
+                ..f(("percentile_pct", "percentile", PERCENTILE_RANGE_PCT, DEFAULT_PERCENTILE_PCT, "Margin percentile (%)", "The AID margin that this % of placements fall below."))
+            },
         ],
         techniques: [Technique::Freehand, Technique::Navigation, Technique::Robotic, Technique::Custom].iter().map(|&t| (t, t.preset())).collect(),
         default_technique: preset.technique,
