@@ -287,11 +287,12 @@ fn impinging_mass(safe: &[(f64, f64)], mean: f64, sd: f64) -> f64 {
 /// [`safe_set`] with each endpoint's derivative with respect to τ: (lo, dlo/dτ, hi, dhi/dτ); 0
 /// where the window clips. An arc's half-width π/2 − asin(k), k = (τ − C)/R, has the derivative
 /// −1/(R√(1 − k²)). The endpoints are [`safe_set`]'s, to the bit.
-fn safe_set_slopes(axis: Axis, sinusoids: &[(f64, f64, f64)], tau: f64) -> Vec<(f64, f64, f64, f64)> {
+/// The result is left in `set`; `next` is scratch (both reused by the caller: no allocation per
+/// line, which in wasm's allocator cost more than the arithmetic).
+fn safe_set_slopes_into(axis: Axis, sinusoids: &[(f64, f64, f64)], tau: f64, set: &mut Vec<(f64, f64, f64, f64)>, next: &mut Vec<(f64, f64, f64, f64)>) {
     let window = axis.window();
-    let mut set = Vec::with_capacity(4);
+    set.clear();
     set.push((window.0, 0.0, window.1, 0.0));
-    let mut next = Vec::with_capacity(4);
     for &(r, psi, c) in sinusoids {
         let (pieces, count) = arc_pieces(r, psi, tau - c, window);
         let k = (tau - c) / r;
@@ -314,12 +315,11 @@ fn safe_set_slopes(axis: Axis, sinusoids: &[(f64, f64, f64)], tau: f64) -> Vec<(
                 j += 1;
             }
         }
-        std::mem::swap(&mut set, &mut next);
+        std::mem::swap(set, next);
         if set.is_empty() {
             break;
         }
     }
-    set
 }
 
 /// [`impinging_mass`] (the same bits) and its derivative with respect to τ.
@@ -571,6 +571,7 @@ impl Integrator {
     }
 
     /// P(min AID ≤ c) for a planned cup (c in rad).
+    #[cfg(test)]
     fn cdf(&mut self, planned: &CupOrientation, c: f64) -> f64 {
         self.cdf_slope(planned, c).0
     }
@@ -596,8 +597,10 @@ impl Integrator {
             Err(p) => return (p, 0.0),
         };
         let (mut p, mut dp) = (0.0, 0.0);
+        let (mut set, mut next) = (Vec::with_capacity(8), Vec::with_capacity(8));
         self.integrate_with(planned, |w, line, mean, sd| {
-            let (m, d) = impinging_mass_slope(&safe_set_slopes(line.axis, &line.sinusoids, tau), mean, sd);
+            safe_set_slopes_into(line.axis, &line.sinusoids, tau, &mut set, &mut next);
+            let (m, d) = impinging_mass_slope(&set, mean, sd);
             p += w * m;
             dp += w * d;
         });
@@ -606,20 +609,23 @@ impl Integrator {
 
     /// The `q`-quantile (0 < q < 1) of the min AID (rad): c with CDF(c) = q, by Newton's method
     /// on the CDF with its exact derivative ([`Integrator::cdf_slope`]), kept inside a bracket
-    /// (a bisection when a step would leave it or the density vanishes), to `tol` rad. The first
-    /// bracket is [F̄ − 20°, F̄] around the min AID F̄ of the mean placement (widened to the whole
-    /// range when it does not hold the quantile); the first point is its regula-falsi point.
+    /// (a bisection when a step would leave it or the density vanishes), to `tol` rad. The
+    /// bracket starts as the whole range [limit − π, limit] (CDF 0 and 1 there, no evaluation)
+    /// cut at the min AID F̄ of the mean placement, and the first step is the tangent at F̄ (or,
+    /// without a usable one, F̄ − 20°).
     fn quantile(&mut self, planned: &CupOrientation, q: f64, tol: f64) -> f64 {
         let centre = self.mean_min_aid(planned);
-        let (mut a, mut b) = (centre - 20f64.to_radians(), centre);
-        let (mut fa, mut fb) = (self.cdf(planned, a) - q, self.cdf(planned, b) - q);
-        if fa >= 0.0 {
-            (a, fa) = (self.limit - PI, -q);
+        let (mut a, mut b) = (self.limit - PI, self.limit);
+        let (p0, d0) = self.cdf_slope(planned, centre);
+        if p0 - q >= 0.0 {
+            b = centre;
+        } else {
+            a = centre;
         }
-        if fb < 0.0 {
-            (b, fb) = (self.limit, 1.0 - q);
+        let mut c = if d0 > 0.0 { centre - (p0 - q) / d0 } else { f64::NAN };
+        if !(c > a && c < b) {
+            c = centre - 20f64.to_radians();
         }
-        let mut c = if fb - fa > 0.0 { (a * fb - b * fa) / (fb - fa) } else { 0.5 * (a + b) };
         if !(c > a && c < b) {
             c = 0.5 * (a + b);
         }
