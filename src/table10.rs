@@ -68,8 +68,20 @@ pub struct Table10Row {
 pub struct Finding {
     pub finding: String,
     pub holds: bool,
+    /// How far the finding is from flipping (°): positive when it holds, negative by how much it
+    /// misses. For an ordering, the smallest gap; for a range, the distance to its nearer end;
+    /// for the Lewinnek finding, minus the worst cup's minimum AID. Compared in tests with the
+    /// solver's resolution ([`FINDING_RESOLUTION_DEG`]) and with the change from a finer mesh.
+    pub margin_deg: f64,
     pub detail: String,
 }
+
+/// The resolution below which a finding's margin means nothing (°): a cold and a warm solve of
+/// the same spine, both converged to the NLP tolerance, give recommended anteversions up to
+/// 0.1° apart (docs/results.md, "warm starts"; the optimiser's own tolerance is 0.001°), and the
+/// minimum AIDs as much. A finding is only claimed when it holds by more than this on the
+/// default mesh and on a finer one (tests/table10.rs).
+pub const FINDING_RESOLUTION_DEG: f64 = 0.1;
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Table10 {
@@ -77,6 +89,8 @@ pub struct Table10 {
     pub findings: Vec<Finding>,
     /// Orientations inside the Lewinnek zone that impinge for the stiff spine (Fig. 11).
     pub lewinnek_impinging_stiff: usize,
+    /// The minimum AID of the stiff spine's worst cup inside the Lewinnek zone (°).
+    pub lewinnek_worst_stiff_deg: f64,
 }
 
 fn row<'a>(rows: &'a [Table10Row], name: &str) -> &'a Table10Row {
@@ -84,7 +98,7 @@ fn row<'a>(rows: &'a [Table10Row], name: &str) -> &'a Table10Row {
 }
 
 /// The paper's findings (§3.3–3.5), checked on our rows.
-pub fn findings(rows: &[Table10Row], lewinnek_impinging_stiff: usize) -> Vec<Finding> {
+pub fn findings(rows: &[Table10Row], lewinnek_impinging_stiff: usize, lewinnek_worst_stiff_deg: f64) -> Vec<Finding> {
     let a = |n: &str| row(rows, n).optimal_anteversion_deg;
     let c = |n: &str| row(rows, n).clinical_min_aid_deg;
     let mut out = Vec::new();
@@ -92,6 +106,7 @@ pub fn findings(rows: &[Table10Row], lewinnek_impinging_stiff: usize) -> Vec<Fin
     out.push(Finding {
         finding: "the normal spine's optimum lies within 23° ± 3°".into(),
         holds: (20.0..=26.0).contains(&normal),
+        margin_deg: 3.0 - (normal - 23.0).abs(),
         detail: format!("{normal:.1}°"),
     });
     let others: Vec<&Table10Row> = rows.iter().filter(|r| r.scenario != "normal").collect();
@@ -99,6 +114,7 @@ pub fn findings(rows: &[Table10Row], lewinnek_impinging_stiff: usize) -> Vec<Fin
     out.push(Finding {
         finding: "every stiff or fused spine needs more anteversion than the normal one".into(),
         holds: all_more,
+        margin_deg: others.iter().map(|r| r.optimal_anteversion_deg - normal).fold(f64::INFINITY, f64::min),
         detail: others.iter().map(|r| format!("{} {:.1}°", r.scenario, r.optimal_anteversion_deg)).collect::<Vec<_>>().join(", "),
     });
     let pairs = [("fusion-S1-L5", "fusion-L3-L2"), ("fusion-S1-L5-L4", "fusion-L5-L4-L3")];
@@ -106,6 +122,7 @@ pub fn findings(rows: &[Table10Row], lewinnek_impinging_stiff: usize) -> Vec<Fin
         out.push(Finding {
             finding: format!("sacrum involvement needs more anteversion: {with} > {without}"),
             holds: a(with) > a(without),
+            margin_deg: a(with) - a(without),
             detail: format!("{:.1}° vs {:.1}°", a(with), a(without)),
         });
     }
@@ -113,18 +130,21 @@ pub fn findings(rows: &[Table10Row], lewinnek_impinging_stiff: usize) -> Vec<Fin
     out.push(Finding {
         finding: "the fused-and-stiff spine needs the most anteversion".into(),
         holds: rows.iter().all(|r| r.scenario == "fused-stiff-S1-L5-L4" || r.optimal_anteversion_deg < fs),
+        margin_deg: fs - rows.iter().filter(|r| r.scenario != "fused-stiff-S1-L5-L4").map(|r| r.optimal_anteversion_deg).fold(f64::NEG_INFINITY, f64::max),
         detail: format!("{fs:.1}°"),
     });
     let cn = c("normal");
     out.push(Finding {
         finding: "with the clinical 42°/23°, stiff and fused spines keep a smaller minimum AID than the normal one".into(),
         holds: others.iter().all(|r| r.clinical_min_aid_deg < cn),
+        margin_deg: cn - others.iter().map(|r| r.clinical_min_aid_deg).fold(f64::NEG_INFINITY, f64::max),
         detail: format!("normal {cn:.1}°; others {}", others.iter().map(|r| format!("{:.1}°", r.clinical_min_aid_deg)).collect::<Vec<_>>().join(", ")),
     });
     out.push(Finding {
         finding: "some orientations inside the Lewinnek zone impinge (AID ≤ 0) for the stiff spine".into(),
         holds: lewinnek_impinging_stiff > 0,
-        detail: format!("{lewinnek_impinging_stiff} of 441 orientations at 1°"),
+        margin_deg: -lewinnek_worst_stiff_deg,
+        detail: format!("{lewinnek_impinging_stiff} of 441 orientations at 1° (the worst keeps {lewinnek_worst_stiff_deg:.2}°)"),
     });
     out
 }
@@ -207,16 +227,18 @@ pub fn reproduce_with_threads(
     let solutions = solve_all(&scenarios, settings, threads);
     let mut rows = Vec::with_capacity(8);
     let mut lewinnek_impinging_stiff = 0;
+    let mut lewinnek_worst_stiff_deg = f64::NAN;
     for ((solution, name), paper) in solutions.into_iter().zip(SCENARIO_NAMES).zip(PAPER_TABLE10.iter()) {
         let solution = solution?;
         if name == "stiff" {
             let scan = crate::implant::scan_orientations(implant, &solution.result.hip_motion()?, &Default::default())?;
             lewinnek_impinging_stiff = scan.impinging.len();
+            lewinnek_worst_stiff_deg = scan.worst.critical.aid_rad.to_degrees();
         }
         rows.push(table10_row(&solution, implant, paper)?);
     }
-    let findings = findings(&rows, lewinnek_impinging_stiff);
-    Ok(Table10 { rows, findings, lewinnek_impinging_stiff })
+    let findings = findings(&rows, lewinnek_impinging_stiff, lewinnek_worst_stiff_deg);
+    Ok(Table10 { rows, findings, lewinnek_impinging_stiff, lewinnek_worst_stiff_deg })
 }
 
 /// Cold solves of `scenarios`, in their order, on `threads` workers taking the next unsolved

@@ -128,3 +128,46 @@ fn the_seat_height_is_an_input_that_moves_the_recommendation() {
     assert_eq!(old.motion.sitting_knee_deg, hipspine::planner::LEGACY_SITTING_KNEE_DEG);
     assert_eq!(hipspine::planner::LEGACY_SITTING_KNEE_DEG, 100.0, "the seat before it was an input");
 }
+
+/// The answer's sentences come from the core with the plan (the page only places them): they
+/// follow the results they describe.
+#[test]
+fn the_answer_in_words_follows_the_results() {
+    let now = clock();
+    let mut session = PlannerSession::new();
+    let req = PlanRequest::default();
+    let view = session.plan(&req, &now).unwrap();
+    let a = &view.answer;
+    let r = &view.cup.recommended;
+    assert!(r.min_aid_deg > 0.0 && a.warning.is_none(), "{a:?}");
+    assert!(a.label.starts_with("recommended cup"));
+    assert_eq!(a.orientation, format!("{:.1}° / {:.1}°", r.inclination_deg, r.anteversion_deg));
+    assert!(a.category_text.starts_with("N: normal"), "{}", a.category_text);
+    let ids: Vec<&str> = a.facts.iter().map(|f| f.id).collect();
+    assert_eq!(ids, ["clinical", "manual", "lewinnek", "two-angle", "stem", "motion", "solver"]);
+    let lewinnek = &a.facts[2];
+    assert_eq!(lewinnek.bad, view.cup.lewinnek.impinging > 0);
+    assert!(lewinnek.text.contains(&format!("of {} orientations", view.cup.lewinnek.orientations)) || view.cup.lewinnek.impinging == 0);
+    let solver = a.facts.iter().find(|f| f.id == "solver").unwrap();
+    assert!(!solver.bad && solver.text.contains(&format!("{} collocation segments", view.simulation.segments)), "{}", solver.text);
+    // At the default (wide) inclination range the optimiser takes its top, and a note says so.
+    let top = req.cup.inclination_max_deg;
+    assert_eq!(a.notes.iter().any(|n| n.contains(&format!("({top}°)"))), (r.inclination_deg - top).abs() < 0.05, "{:?}", a.notes);
+
+    // A range where every cup impinges: the label, the warning (with the range searched) and the
+    // category of a fused spine change with it.
+    let mut tight = PlanRequest::default();
+    tight.spine.fused = vec!["S1-L5".into(), "L5-L4".into()];
+    tight.cup.inclination_min_deg = 40.0;
+    tight.cup.inclination_max_deg = 45.0;
+    tight.cup.implant.head_diameter_mm = 22.0;
+    tight.cup.implant.neck_diameter_mm = 20.0;
+    let view = session.plan(&tight, &now).unwrap();
+    let a = &view.answer;
+    assert!(a.category_text.starts_with("S_F3: spinal fusion of 2 levels (3 vertebrae"), "{}", a.category_text);
+    assert!(a.category_text.contains("sacrum included"));
+    assert!(view.cup.recommended.min_aid_deg <= 0.0, "a 20 mm neck on a 22 mm head impinges");
+    assert!(a.label.starts_with("least-impinging"));
+    assert!(a.warning.as_deref().unwrap().contains("(inclination 40–45°, anteversion 0–50°)"), "{:?}", a.warning);
+    assert!(a.facts.iter().find(|f| f.id == "manual").unwrap().bad == view.cup.manual.impinges);
+}

@@ -4,7 +4,7 @@
 
 use hipspine::implant::Implant;
 use hipspine::sts::StsSettings;
-use hipspine::table10::{reproduce, reproduce_with_threads, Table10, PAPER_TABLE10};
+use hipspine::table10::{reproduce, reproduce_with_threads, Table10, FINDING_RESOLUTION_DEG, PAPER_TABLE10};
 use std::sync::OnceLock;
 
 fn table() -> &'static Table10 {
@@ -12,8 +12,52 @@ fn table() -> &'static Table10 {
     T.get_or_init(|| reproduce(&StsSettings::default(), &Implant::default(), None).expect("Table 10"))
 }
 
+/// The same table on 50 segments, where the peak hip flexion is resolved to about 0.5° (25
+/// segments leave it 2.5–3° low, docs/sit-to-stand.md).
+fn fine_table() -> &'static Table10 {
+    static T: OnceLock<Table10> = OnceLock::new();
+    T.get_or_init(|| reproduce(&StsSettings::default(), &Implant::default(), Some(50)).expect("Table 10 on 50 segments"))
+}
+
+fn finding_in<'a>(t: &'a Table10, prefix: &str) -> &'a hipspine::table10::Finding {
+    t.findings.iter().find(|f| f.finding.starts_with(prefix)).expect("finding exists")
+}
+
 fn finding(prefix: &str) -> &'static hipspine::table10::Finding {
-    table().findings.iter().find(|f| f.finding.starts_with(prefix)).expect("finding exists")
+    finding_in(table(), prefix)
+}
+
+/// The findings the README and docs/results.md claim hold (the others are the ignored tests below).
+const CLAIMED: [&str; 5] = [
+    "every stiff or fused spine",
+    "sacrum involvement needs more anteversion: fusion-S1-L5 >",
+    "sacrum involvement needs more anteversion: fusion-S1-L5-L4",
+    "the fused-and-stiff spine",
+    "with the clinical 42°/23°",
+];
+
+/// A claimed finding must hold by more than the solver's resolution on the default mesh AND on a
+/// twice-finer one: a margin that shrinks into the noise, or a finding that flips with the mesh,
+/// fails here rather than passing on a hair.
+#[test]
+fn each_claimed_finding_holds_by_more_than_the_resolution_on_two_meshes() {
+    for (mesh, t) in [("25 segments", table()), ("50 segments", fine_table())] {
+        for prefix in CLAIMED {
+            let f = finding_in(t, prefix);
+            assert!(f.holds && f.margin_deg > FINDING_RESOLUTION_DEG, "{mesh}: {} holds by {:.3}° ({})", f.finding, f.margin_deg, f.detail);
+        }
+    }
+}
+
+/// The margin is the finding's own distance from flipping: positive exactly when it holds.
+#[test]
+fn a_findings_margin_is_positive_exactly_when_it_holds() {
+    for t in [table(), fine_table()] {
+        for f in &t.findings {
+            assert!(f.margin_deg.is_finite(), "{}", f.finding);
+            assert_eq!(f.holds, f.margin_deg >= 0.0, "{}: margin {:.3}°", f.finding, f.margin_deg);
+        }
+    }
 }
 
 /// Every number of `t`'s rows as bits (the JSON form holds each f64 exactly: shortest round trip).
@@ -68,12 +112,6 @@ fn every_scenario_converges_and_sits_beside_the_papers_row() {
 }
 
 #[test]
-fn sacrum_involvement_needs_more_anteversion_than_the_same_fusion_length_without_it() {
-    assert!(finding("sacrum involvement needs more anteversion: fusion-S1-L5 >").holds, "{:?}", finding("sacrum involvement needs more anteversion: fusion-S1-L5 >"));
-    assert!(finding("sacrum involvement needs more anteversion: fusion-S1-L5-L4").holds);
-}
-
-#[test]
 fn a_sacral_fusion_needs_more_anteversion_than_the_normal_spine() {
     let t = table();
     let a = |n: &str| t.rows.iter().find(|r| r.scenario == n).unwrap().optimal_anteversion_deg;
@@ -87,20 +125,13 @@ fn some_lewinnek_orientations_impinge_for_the_stiff_spine() {
     assert!(table().lewinnek_impinging_stiff > 0);
 }
 
-/// The same finding on 50 segments, where the peak hip flexion is resolved to about 0.5° (25
-/// segments leave it 2.5–3° low, docs/sit-to-stand.md): measured 1, 3, 3, 6 impinging cups on 30,
-/// 40, 50, 60 segments, the worst at 30°/5° near seat-off.
+/// The same finding on 50 segments (measured 1, 3, 3, 6 impinging cups on 30, 40, 50, 60
+/// segments): it holds, by more than the resolution, once the motion is resolved.
 #[test]
 fn some_lewinnek_orientations_impinge_for_the_stiff_spine_on_a_resolved_mesh() {
-    let mut stiff = hipspine::sts::Scenario::named("stiff").unwrap();
-    stiff.segments = 50;
-    let solution = hipspine::sts::SitToStand::new().solve(&stiff, &StsSettings::default()).unwrap();
-    assert_eq!(solution.result.status, "converged");
-    let motion = solution.result.hip_motion().unwrap();
-    let scan = hipspine::implant::scan_orientations(&Implant::default(), &motion, &Default::default()).unwrap();
-    assert!(!scan.impinging.is_empty(), "worst Lewinnek cup keeps {:.2}°", scan.worst.critical.aid_rad.to_degrees());
-    let worst = &scan.worst.cup;
-    assert!((worst.inclination_deg() - 30.0).abs() < 0.5 && (worst.anteversion_deg() - 5.0).abs() < 0.5);
+    let t = fine_table();
+    let f = finding_in(t, "some orientations inside the Lewinnek zone");
+    assert!(t.lewinnek_impinging_stiff > 0 && f.margin_deg > FINDING_RESOLUTION_DEG, "{}", f.detail);
 }
 
 #[test]
@@ -109,17 +140,3 @@ fn the_normal_optimum_lies_within_23_plus_minus_3() {
     assert!(finding("the normal spine's optimum").holds);
 }
 
-#[test]
-fn every_stiff_or_fused_spine_needs_more_anteversion_than_normal() {
-    assert!(finding("every stiff or fused spine").holds);
-}
-
-#[test]
-fn the_fused_and_stiff_spine_needs_the_most() {
-    assert!(finding("the fused-and-stiff spine").holds);
-}
-
-#[test]
-fn with_the_clinical_orientation_stiff_and_fused_spines_keep_less_aid() {
-    assert!(finding("with the clinical 42°/23°").holds);
-}

@@ -264,6 +264,10 @@ test('when every orientation impinges the card says there is no safe cup instead
     assert.equal(await s.page.isVisible('#rec-warning'), true);
     assert.match(await s.page.textContent('#rec-warning'), /No cup orientation in the searched range \(inclination 40–45°, anteversion 0–50°\) avoids impingement/);
     assert.match(await s.page.textContent('#rec-label'), /least-impinging cup.*still impinges/);
+    // every sentence on the card is the core's (view.answer), placed as it came
+    assert.equal(await s.page.textContent('#rec-warning'), v.answer.warning);
+    assert.equal(await s.page.textContent('#category-text'), v.answer.category_text);
+    for (const f of v.answer.facts) assert.equal(await s.page.textContent(`#fact-${f.id}`), f.text, f.id);
     // a reversed inclination range is the pair's fault, named under the pair
     r = await responses(s.page);
     await setInput(s.page, '#inclination_min_deg', 46);

@@ -332,7 +332,6 @@ function onWorkerMessage(msg) {
 // ---------------------------------------------------------------- drawing
 
 function fmt(x, d = 1) { return Number.isFinite(x) ? x.toFixed(d) : '—'; }
-const range = ([lo, hi]) => `${lo}–${hi}`;
 
 function drawPlot(fn, canvasId, spec) {
   try { return fn($(canvasId), spec); } catch (e) { showError(String(e.message || e)); return null; }
@@ -373,66 +372,27 @@ function drawStick(view, percent) {
   $('scrubber-value').textContent = `${fmt(view.simulation.percent_motion[k], 0)} %`;
 }
 
+// The card and the facts: every sentence comes from the core (`view.answer`, src/planner/answer.rs);
+// the page only places them.
 function fillCard(view) {
-  const c = view.cup;
-  const r = c.recommended;
-  $('rec-orientation').textContent = `${fmt(r.inclination_deg)}° / ${fmt(r.anteversion_deg)}°`;
-  $('rec-aid').textContent = `${fmt(r.min_aid_deg)}°`;
+  const a = view.answer;
+  const r = view.cup.recommended;
+  $('rec-orientation').textContent = a.orientation;
+  $('rec-aid').textContent = a.min_aid;
   $('rec-aid').classList.toggle('bad', r.min_aid_deg <= 0);
-  // At the optimum the two rim contacts are balanced: name both rather than one by a hair.
-  const balanced = r.anterior_min_deg != null && r.posterior_min_deg != null && Math.abs(r.anterior_min_deg - r.posterior_min_deg) < 0.5;
-  $('rec-when').textContent = balanced
-    ? `anterior at ${fmt(r.anterior_percent, 0)} % and posterior at ${fmt(r.posterior_percent, 0)} % of the motion, balanced (${fmt(r.anterior_min_deg)}° and ${fmt(r.posterior_min_deg)}°)`
-    : `at ${fmt(r.critical_percent, 0)} % of the motion (${r.side})`;
-  const req = page.lastGoodRequest ? page.lastGoodRequest.cup : null;
-  const safe = r.min_aid_deg > 0;
-  $('rec-label').textContent = safe ? 'recommended cup (inclination / anteversion)' : 'least-impinging cup (inclination / anteversion): it still impinges';
-  $('rec-warning').hidden = safe;
-  $('rec-warning').textContent = safe ? '' :
-    `No cup orientation in the searched range (inclination ${req ? `${req.inclination_min_deg}–${req.inclination_max_deg}` : 'as set'}°, anteversion ${range(SCHEMA.searched.anteversion_deg)}°) avoids impingement during this motion: ` +
-    `the best one still impinges (minimum AID ${fmt(r.min_aid_deg)}° at ${fmt(r.critical_percent, 0)} %). Check the implant (a larger head or a thinner neck gives more clearance) and the inclination range.`;
-  const notes = [];
-  if (c.recommended_at_bound) notes.push(`The recommended anteversion sits on the edge of its search range (${range(SCHEMA.searched.anteversion_deg)}°): the best cup may lie beyond it; check the implant inputs.`);
-  if (req && Math.abs(r.inclination_deg - req.inclination_max_deg) < 0.05 && req.inclination_max_deg > req.inclination_min_deg) {
-    notes.push(`The inclination is the top of the range you allow (${req.inclination_max_deg}°): in this sagittal motion a more inclined cup leaves more clearance, so the optimiser takes the highest inclination allowed.`);
+  $('rec-when').textContent = a.when;
+  $('rec-label').textContent = a.label;
+  $('rec-warning').hidden = a.warning == null;
+  $('rec-warning').textContent = a.warning || '';
+  $('rec-notes').replaceChildren(...a.notes.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
+  $('category').textContent = a.category_label;
+  $('category-text').textContent = a.category_text;
+  for (const f of a.facts) {
+    const el = $(`fact-${f.id}`);
+    if (!el) continue;
+    el.textContent = f.text;
+    el.className = f.bad ? 'bad' : '';
   }
-  $('rec-notes').replaceChildren(...notes.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
-  $('category').textContent = view.category.label;
-  $('category-text').textContent = describeCategory(view.category);
-  const cl = c.clinical;
-  $('fact-clinical').textContent = `Clinical recommendation ${SCHEMA.clinical.inclination_deg}°/${SCHEMA.clinical.anteversion_deg}° (Vigdorchik): minimum AID ${fmt(cl.min_aid_deg)}° at ${fmt(cl.critical_percent, 0)} % (${cl.side})` +
-    (cl.min_aid_deg < r.min_aid_deg ? `, ${fmt(Number(fmt(r.min_aid_deg)) - Number(fmt(cl.min_aid_deg)))}° less than the recommendation.` : '.');
-  $('fact-clinical').className = cl.min_aid_deg <= 0 ? 'bad' : '';
-  const m = c.manual;
-  $('fact-manual').textContent = `Manual ${fmt(m.inclination_deg)}°/${fmt(m.anteversion_deg)}°: minimum AID ${fmt(m.min_aid_deg)}° at ${fmt(m.critical_percent, 0)} % (${m.side})${m.impinges ? ': IMPINGES' : ''}.`;
-  $('fact-manual').className = m.impinges ? 'bad' : '';
-  const lw = c.lewinnek;
-  $('fact-lewinnek').textContent = lw.impinging > 0
-    ? `Lewinnek zone: ${lw.impinging} of ${lw.orientations} orientations ${lw.impinging === 1 ? 'impinges' : 'impinge'} during this motion (worst ${fmt(lw.worst_inclination_deg, 0)}°/${fmt(lw.worst_anteversion_deg, 0)}°, ${fmt(lw.worst_min_aid_deg)}°).`
-    : `Lewinnek zone: no orientation impinges; the worst (${fmt(lw.worst_inclination_deg, 0)}°/${fmt(lw.worst_anteversion_deg, 0)}°) keeps ${fmt(lw.worst_min_aid_deg)}°.`;
-  $('fact-lewinnek').className = lw.impinging > 0 ? 'bad' : '';
-  $('fact-two-angle').textContent = `Two-angle optimum (inclination ${range(SCHEMA.searched.two_angle_inclination_deg)}°, anteversion ${range(SCHEMA.searched.anteversion_deg)}°): ${fmt(c.two_angle.inclination_deg)}°/${fmt(c.two_angle.anteversion_deg)}°, minimum AID ${fmt(c.two_angle.min_aid_deg)}°.`;
-  const stem = Number($('stem_anteversion_deg').value);
-  $('fact-stem').textContent = `The femoral stem matters: with a stem anteversion of ${c.stem_alternatives.map((a) =>
-    `${fmt(a.stem_anteversion_deg, 0)}° the recommended anteversion would be ${fmt(a.recommended_anteversion_deg)}°`).join(', with ')}` +
-    ` (${fmt(stem, 0)}° entered, under Implant).`;
-  const s = view.simulation;
-  $('fact-motion').textContent = `Motion: peak hip flexion ${fmt(s.peak_hip_flexion_deg)}°, ΔSS ${fmt(s.delta_ss_deg)}°, ΔLL ${fmt(s.delta_ll_deg)}° (standing − sitting).`;
-  const took = s.reused_motion ? 'the motion reused from the last solve (only the cup inputs changed)' : `${s.iterations} iterations, ${fmt(s.solve_ms, 0)} ms`;
-  $('fact-solver').textContent = `Solver: ${s.status}${s.nlp_tolerance == null ? '' : ` to a tolerance of ${s.nlp_tolerance.toExponential(0)}`}, ${took}, on ${s.segments} collocation segments.`;
-  $('fact-solver').className = s.converged ? '' : 'bad';
-}
-
-// Fig. 14's codes in words.
-function describeCategory(cat) {
-  const parts = [];
-  if (cat.fusion) {
-    const n = cat.fused_level_count;
-    parts.push(`${cat.label.startsWith('S_F1') ? 'S_F1' : 'S_F3'}: spinal fusion of ${n} level${n === 1 ? '' : 's'} (${n + 1} vertebrae; S_F1 joins two, S_F3 three or more), sacrum ${cat.sacrum_engaged ? 'included' : 'not included'}`);
-  }
-  if (cat.anatomically_stiff) parts.push(`S_A: stiff spine (raised stiffness, or standing − sitting sacral slope change ΔSS below ${SCHEMA.stiff_delta_ss_deg}°)`);
-  if (!parts.length) parts.push('N: normal spinal stiffness and mobility');
-  return parts.join('; ') + '.';
 }
 
 // What the plan was computed from, for the printed report (the controls do not print): every

@@ -71,12 +71,11 @@ impl OptimiserSettings {
     /// Bounds within the accepted cup angles, min ≤ max, grid step 0.01–5°, tolerance
     /// 1e-6° … grid step.
     pub fn validate(&self) -> Result<(), InputError> {
-        use super::orientation::{ANTEVERSION_RANGE_DEG as A, INCLINATION_RANGE_DEG as I};
         let d = |r: f64| r.to_degrees();
-        InputError::check_range("anteversion_min_deg", d(self.anteversion_min_rad), A.0, A.1, "deg")?;
-        InputError::check_range("anteversion_max_deg", d(self.anteversion_max_rad), d(self.anteversion_min_rad), A.1, "deg")?;
-        InputError::check_range("inclination_min_deg", d(self.inclination_min_rad), I.0, I.1, "deg")?;
-        InputError::check_range("inclination_max_deg", d(self.inclination_max_rad), d(self.inclination_min_rad), I.1, "deg")?;
+        super::orientation::check_orientation_box(
+            (self.anteversion_min_rad, self.anteversion_max_rad),
+            (self.inclination_min_rad, self.inclination_max_rad),
+        )?;
         InputError::check_range("grid_step_deg", d(self.grid_step_rad), 0.01, 5.0, "deg")?;
         InputError::check_range("tolerance_deg", d(self.tolerance_rad), 1e-6, d(self.grid_step_rad), "deg")
     }

@@ -58,6 +58,17 @@ pub const INCLINATION_RANGE_DEG: (f64, f64) = (0.0, 90.0);
 /// Accepted radiographic anteversion, degrees (retroversion allowed).
 pub const ANTEVERSION_RANGE_DEG: (f64, f64) = (-45.0, 70.0);
 
+/// Checks a box of cup orientations (radians) searched or scanned: each end within the accepted
+/// cup angles and each minimum at most its maximum. Errors name the `*_min_deg`/`*_max_deg` field.
+pub fn check_orientation_box(anteversion_rad: (f64, f64), inclination_rad: (f64, f64)) -> Result<(), InputError> {
+    let (a, i) = (ANTEVERSION_RANGE_DEG, INCLINATION_RANGE_DEG);
+    let d = |r: f64| r.to_degrees();
+    InputError::check_range("anteversion_min_deg", d(anteversion_rad.0), a.0, a.1, "deg")?;
+    InputError::check_range("anteversion_max_deg", d(anteversion_rad.1), d(anteversion_rad.0), a.1, "deg")?;
+    InputError::check_range("inclination_min_deg", d(inclination_rad.0), i.0, i.1, "deg")?;
+    InputError::check_range("inclination_max_deg", d(inclination_rad.1), d(inclination_rad.0), i.1, "deg")
+}
+
 impl Default for CupOrientation {
     /// The clinically recommended orientation for a normal spine, βInc 42°, βAnt 23°
     /// (Vigdorchik et al., as used in the paper §3.5, Fig. 13.A).

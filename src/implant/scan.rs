@@ -60,13 +60,11 @@ impl OrientationGrid {
     /// Bounds within the accepted cup angles, min ≤ max, step > 0 and at most
     /// [`MAX_GRID_ORIENTATIONS`] orientations.
     pub fn validate(&self) -> Result<(), InputError> {
-        use super::orientation::{ANTEVERSION_RANGE_DEG as A, INCLINATION_RANGE_DEG as I};
-        let d = |r: f64| r.to_degrees();
-        InputError::check_range("anteversion_min_deg", d(self.anteversion_min_rad), A.0, A.1, "deg")?;
-        InputError::check_range("anteversion_max_deg", d(self.anteversion_max_rad), d(self.anteversion_min_rad), A.1, "deg")?;
-        InputError::check_range("inclination_min_deg", d(self.inclination_min_rad), I.0, I.1, "deg")?;
-        InputError::check_range("inclination_max_deg", d(self.inclination_max_rad), d(self.inclination_min_rad), I.1, "deg")?;
-        InputError::check_range("grid_step_deg", d(self.step_rad), 0.01, 10.0, "deg")?;
+        super::orientation::check_orientation_box(
+            (self.anteversion_min_rad, self.anteversion_max_rad),
+            (self.inclination_min_rad, self.inclination_max_rad),
+        )?;
+        InputError::check_range("grid_step_deg", self.step_rad.to_degrees(), 0.01, 10.0, "deg")?;
         let count = self.anteversions().len() * self.inclinations().len();
         if count > MAX_GRID_ORIENTATIONS {
             return Err(InputError::new(

@@ -5,6 +5,7 @@
 //! - [`request`] — the request types ([`PlanRequest`], [`CupRequest`], …), defaults, validation.
 //! - [`analysis`] — [`analyse_cup`]: one motion → the cup analysis ([`crate::implant::CupAnalysis`]).
 //! - [`session`] — [`PlannerSession`]: a request → everything the page shows ([`PlanView`]).
+//! - [`answer`] — [`answer::AnswerText`]: every sentence the page shows about a plan.
 //! - [`export`] — the CSV of one plan.
 //! - [`schema`] — the one description of every input (ranges, defaults, labels, flags): the
 //!   place to add an input.
@@ -12,6 +13,7 @@
 //! Results flow one way: the core (`implant`, `sts`) → the planner → `views` → the page.
 
 pub mod analysis;
+pub mod answer;
 pub mod export;
 pub mod request;
 pub mod schema;

@@ -58,6 +58,8 @@ pub struct PlanView {
     /// a plan without radiographs serialises as before).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub radiographs: Option<crate::radiograph::RadiographView>,
+    /// Every sentence the page shows about this plan, written by the core.
+    pub answer: super::answer::AnswerText,
 }
 
 /// Names of the stick-figure points, in the order of [`StsResult::joint_positions_m`].
@@ -237,7 +239,9 @@ impl PlannerSession {
             peak_hip_flexion_deg: result.peak_hip_flexion_deg,
         };
         let recommended = crate::implant::CupOrientation::from_degrees(cup.recommended.inclination_deg, cup.recommended.anteversion_deg);
+        let answer = super::answer::answer_text(request, &super::schema::InputSchema::current(), &simulation, &cup, &category);
         let view = PlanView {
+            answer,
             csv: trajectories_csv(&result, &cup),
             frames: frames(&result, crate::model::Model::new(&scenario.patient(), &scenario.spine())?.feet.ankle_height_m),
             simulation,

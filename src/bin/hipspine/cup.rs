@@ -554,8 +554,12 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
             (true, true) => "holds",
             (true, false) => "FAILS",
         };
-        println!("  [{verdict}] {} ({})", f.finding, f.detail);
+        println!("  [{verdict}] {} ({}; margin {:+.2}°)", f.finding, f.detail, f.margin_deg);
     }
+    println!(
+        "margin: how far a finding is from flipping; below {}° (the solver's resolution) it is not a finding.",
+        hipspine::table10::FINDING_RESOLUTION_DEG
+    );
     Ok(())
 }
 
