@@ -2,7 +2,7 @@
 //! joint passive torque and its derivative, the FSU pure-moment solve, Table 7, and the CLI.
 
 use hipspine::scalar::{Dual, Scalar};
-use hipspine::spine::disc::{self, disc_elastic, disc_torque, DISC_DAMPING_NMS};
+use hipspine::spine::disc::{self, disc_elastic, disc_torque};
 use hipspine::spine::fsu::{self, Direction, FsuError};
 use hipspine::spine::geometry::{level_geometry, rotate_upper};
 use hipspine::spine::ligament::{self, elastic_force, ligament_force, Ligament, LigamentParams};
@@ -101,15 +101,33 @@ fn disc_elastic_torque_matches_hand_values() {
     // 5.139·0.21270 + 23.622·0.12 = 1.0931 + 2.8346 = 3.9277 N·m, returned with the sign of φ.
     assert_close(disc_elastic(-0.12, 1.0), -3.9277, 1e-3, "disc extension");
     assert_eq!(disc_elastic(0.0, 1.0), 0.0);
-    assert_eq!((disc::FLEXION.p1, disc::EXTENSION.p3), (9.512, 23.622));
+    // (p1, p2, p3 above are typed from the paper's Table 2, not read from `disc`: a changed
+    // constant changes these torques; an assert that the constants equal themselves adds nothing.)
 }
 
 #[test]
 fn disc_damping_is_linear_in_rate_with_the_documented_coefficient() {
-    assert_eq!(DISC_DAMPING_NMS, 0.1);
+    // Eq. (6): T_d = δ·φ', δ = the paper's "100" (§2.2) read as N·mm·s/rad = 0.1 N·m·s/rad
+    // (docs/spine.md); 0.1 is that reading, not a copy of `DISC_DAMPING_NMS`.
     for (phi, rate) in [(0.1, 0.5), (-0.1, 0.5), (0.05, -2.0)] {
         let td = disc_torque(phi, rate, 1.0) - disc_elastic(phi, 1.0);
         assert_close(td, 0.1 * rate, 1e-12, "Eq. (6)");
+    }
+}
+
+#[test]
+fn the_disc_damping_read_in_n_mm_keeps_damping_small_and_the_printed_one_would_not() {
+    // What the reading causes: at 0.5 rad/s (a brisk sit-to-stand) and 10° of flexion the disc's
+    // damping torque is a small part of the joint's elastic resistance; the value as printed
+    // (100 N·m·s/rad) would be many times that resistance, stopping the spine at any speed.
+    let phi = 10f64.to_radians();
+    let rate = 0.5;
+    for level in LumbarLevel::ALL {
+        let elastic = joint_passive_torque(level, phi, 0.0, 1.0).abs();
+        let used = (disc_torque(phi, rate, 1.0) - disc_elastic(phi, 1.0)).abs();
+        let printed = disc::PAPER_DISC_DAMPING_AS_PRINTED * rate;
+        assert!(used < 0.05 * elastic, "{level:?}: damping {used} N·m vs elastic {elastic} N·m");
+        assert!(printed > 5.0 * elastic, "{level:?}: as printed {printed} N·m vs elastic {elastic} N·m");
     }
 }
 
@@ -332,11 +350,22 @@ fn fsu_rejects_bad_input_naming_the_field() {
     assert_eq!(input_field(fsu::rotation_for_moment(f64::NAN, Direction::Flexion, 1.0).unwrap_err()), "moment_nm");
     assert_eq!(input_field(fsu::rotation_for_moment(-1.0, Direction::Flexion, 1.0).unwrap_err()), "moment_nm");
     assert_eq!(input_field(fsu::rotation_for_moment(f64::INFINITY, Direction::Extension, 1.0).unwrap_err()), "moment_nm");
-    for k in [0.5, 3.5, f64::NAN] {
+    // The stiffness range: its ends solve, just outside is refused naming the range it holds.
+    let (lo, hi) = STIFFNESS_RANGE;
+    for k in [lo, hi] {
+        let r = fsu::rotation_for_moment(5.0, Direction::Flexion, k).unwrap();
+        assert!(r.is_finite() && r > 0.0, "factor {k}: {r}");
+    }
+    for k in [lo - 1e-9, hi + 1e-9, 0.0, f64::NAN] {
         let e = fsu::rotation_for_moment(5.0, Direction::Flexion, k).unwrap_err();
-        assert!(e.to_string().contains("between 1 and 3"), "{e}");
+        assert!(e.to_string().contains(&format!("between {lo} and {hi}")), "{e}");
         assert_eq!(input_field(e), "stiffness_factor");
         assert_eq!(input_field(fsu::table7(k).unwrap_err()), "stiffness_factor");
+    }
+    // why a factor must be refused at the bottom: at 0 the joint has no stiffness at all, so no
+    // rotation balances any moment
+    for a in [-0.2, 0.1, 0.3] {
+        assert_eq!(joint_passive_torque(fsu::TABLE7_LEVEL, a, 0.0, 0.0), 0.0);
     }
     assert_eq!(input_field(fsu::moment_rotation_curve(1.0, 10.0, 1).unwrap_err()), "n_points");
     assert_eq!(input_field(fsu::moment_rotation_curve(1.0, 0.0, 5).unwrap_err()), "max_moment_nm");
@@ -380,11 +409,13 @@ fn cli_fsu_json_has_exactly_the_documented_keys() {
 
 #[test]
 fn cli_fsu_rejects_bad_stiffness_naming_argument_and_range() {
-    for bad in ["-1", "abc", "3.5"] {
+    let (lo, hi) = STIFFNESS_RANGE;
+    let above = format!("{}", hi + 0.5);
+    for bad in ["-1", "abc", above.as_str()] {
         let out = hipspine(&["fsu", "--stiffness", bad]);
         assert!(!out.status.success(), "--stiffness {bad} must fail");
         let e = String::from_utf8(out.stderr).unwrap();
-        assert!(e.contains("--stiffness") && e.contains("between 1 and 3"), "{e}");
+        assert!(e.contains("--stiffness") && e.contains(&format!("between {lo} and {hi}")), "{e}");
         assert!(out.stdout.is_empty());
     }
     let out = hipspine(&["fsu", "--stifness", "2"]);
