@@ -2,9 +2,9 @@
 //! never panic, never give NaN, and every rejection names its field.
 #![cfg(not(target_arch = "wasm32"))]
 
-use hipspine::model::{Model, Patient};
+use hipspine::model::{Model, Patient, HEIGHT_RANGE_CM, MASS_RANGE_KG};
 use hipspine::planner::{analyse_cup, CupRequest, ImplantInput};
-use hipspine::spine::{fsu, SpineCondition};
+use hipspine::spine::{fsu, SpineCondition, STIFFNESS_RANGE};
 use hipspine::implant::HipMotion;
 use proptest::prelude::*;
 
@@ -81,23 +81,26 @@ proptest! {
         }
     }
 
+    // The ranges come from the constants the core validates with (their reasons are beside
+    // them); what is tested is that the accepted values are exactly those and give finite models.
     #[test]
-    fn patients_outside_the_range_are_rejected_by_name(h in near(100.0, 230.0), m in near(20.0, 250.0)) {
+    fn patients_outside_the_range_are_rejected_by_name(h in near(HEIGHT_RANGE_CM.0, HEIGHT_RANGE_CM.1), m in near(MASS_RANGE_KG.0, MASS_RANGE_KG.1)) {
         let p = Patient { height_cm: h, mass_kg: m };
         match Model::new(&p, &SpineCondition::default()) {
             Ok(model) => {
-                prop_assert!((100.0..=230.0).contains(&h) && (20.0..=250.0).contains(&m));
-                prop_assert!(model.total_mass_kg().is_finite());
+                prop_assert!((HEIGHT_RANGE_CM.0..=HEIGHT_RANGE_CM.1).contains(&h) && (MASS_RANGE_KG.0..=MASS_RANGE_KG.1).contains(&m));
+                prop_assert!((model.total_mass_kg() - m).abs() < 1e-9 * m, "the model keeps the mass entered");
+                prop_assert!(model.segments.iter().all(|s| s.mass_kg > 0.0 && s.length_m() > 0.0));
             }
             Err(e) => prop_assert!(e.field.contains("height") || e.field.contains("mass"), "{e}"),
         }
     }
 
     #[test]
-    fn spine_unit_accepts_only_the_stiffness_range(k in near(1.0, 3.0)) {
+    fn spine_unit_accepts_only_the_stiffness_range(k in near(STIFFNESS_RANGE.0, STIFFNESS_RANGE.1)) {
         match fsu::table7(k) {
             Ok(t) => {
-                prop_assert!((1.0..=3.0).contains(&k));
+                prop_assert!((STIFFNESS_RANGE.0..=STIFFNESS_RANGE.1).contains(&k));
                 prop_assert!(t.rows.iter().all(|r| r.ours_deg.is_finite() && r.ours_deg > 0.0));
             }
             Err(e) => prop_assert!(e.to_string().contains("stiffness"), "{e}"),
