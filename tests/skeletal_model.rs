@@ -1,7 +1,7 @@
 //! The 10-DoF skeletal model: mass properties, kinematics, dynamics (Eq. 7) and derivatives.
 #![allow(clippy::needless_range_loop)] // matrices and vectors indexed together, as in the equations
 
-use hipspine::model::{self, Model, Patient, N_JOINTS};
+use hipspine::model::{self, Model, Patient, HEIGHT_RANGE_CM, MASS_RANGE_KG, N_JOINTS};
 use hipspine::scalar::{Dual, Scalar};
 use hipspine::spine::SpineCondition;
 
@@ -197,15 +197,20 @@ fn standing_centre_of_mass_is_over_the_feet_at_the_usual_height() {
     // the vertex is near the stature
     let vertex = (k.vertex[1] + m.feet.ankle_height_m) / h;
     assert!(vertex > 0.95 && vertex < 1.03, "vertex {vertex} H");
-    // clinical angles at the neutral posture: the references of the geometry
-    assert!((k.pelvic_tilt.to_degrees() - 13.5).abs() < 1e-9);
-    assert!((k.sacral_slope.to_degrees() - 39.5).abs() < 1e-9);
+    // clinical angles at the neutral posture, from their published sources (the kinematics must
+    // reproduce the shape it was built from): standing PT 13.5° and PI 53°, the means of
+    // Mac-Thiong et al. 2011; SS = PI − PT (the radiographic identity, not the code's constant);
+    // LL 60° = the neutral segmental lordosis 24+16+10+6+3+1° (Bernhardt & Bridwell 1989).
+    let (pt, ss) = (k.pelvic_tilt.to_degrees(), k.sacral_slope.to_degrees());
+    assert!((pt - 13.5).abs() < 1e-9, "{pt}");
+    assert!((pt + ss - 53.0).abs() < 1e-9, "PT + SS = PI: {pt} + {ss}");
     assert!((k.lumbar_lordosis.to_degrees() - 60.0).abs() < 1e-9);
 }
 
 #[test]
 fn other_patients_scale_and_keep_their_total_mass() {
-    for (h, bm) in [(150.0, 45.0), (190.0, 110.0), (100.0, 250.0), (230.0, 20.0)] {
+    let ((hlo, hhi), (mlo, mhi)) = (HEIGHT_RANGE_CM, MASS_RANGE_KG);
+    for (h, bm) in [(150.0, 45.0), (190.0, 110.0), (hlo, mhi), (hhi, mlo)] {
         let m = Model::new(&Patient { height_cm: h, mass_kg: bm }, &SpineCondition::default()).unwrap();
         assert!((m.total_mass_kg() - bm).abs() < 1e-9);
         assert!(m.segments.iter().all(|s| s.mass_kg > 0.0 && s.inertia_kg_m2 > 0.0));
@@ -217,10 +222,13 @@ fn other_patients_scale_and_keep_their_total_mass() {
 
 #[test]
 fn bad_patients_are_rejected_naming_value_and_range() {
-    let e = Model::new(&Patient { height_cm: 250.0, mass_kg: 70.0 }, &SpineCondition::default()).unwrap_err();
-    assert_eq!(e.to_string(), "`height_cm`: must be between 100 and 230 cm, got 250");
-    let e = Model::new(&Patient { height_cm: 170.0, mass_kg: 10.0 }, &SpineCondition::default()).unwrap_err();
-    assert_eq!(e.to_string(), "`mass_kg`: must be between 20 and 250 kg, got 10");
+    // the ranges are the constants the core holds (the corners are accepted by
+    // other_patients_scale_and_keep_their_total_mass); just outside is refused, by name and range
+    let ((hlo, hhi), (mlo, mhi)) = (HEIGHT_RANGE_CM, MASS_RANGE_KG);
+    let e = Model::new(&Patient { height_cm: hhi + 1.0, mass_kg: 70.0 }, &SpineCondition::default()).unwrap_err();
+    assert_eq!(e.to_string(), format!("`height_cm`: must be between {hlo} and {hhi} cm, got {}", hhi + 1.0));
+    let e = Model::new(&Patient { height_cm: 170.0, mass_kg: mlo - 1.0 }, &SpineCondition::default()).unwrap_err();
+    assert_eq!(e.to_string(), format!("`mass_kg`: must be between {mlo} and {mhi} kg, got {}", mlo - 1.0));
     assert!(Model::new(&Patient { height_cm: f64::INFINITY, mass_kg: 70.0 }, &SpineCondition::default()).is_err());
     let bad_spine = SpineCondition { stiffness_factor: 5.0, fused: vec![] };
     assert!(Model::new(&Patient::default(), &bad_spine).is_err());
@@ -490,10 +498,12 @@ fn cli_rejects_malformed_csv_and_impossible_patients() {
     let short = temp_file("short.csv", "1,2,3\n");
     let e = String::from_utf8(hipspine(&["inverse-dynamics", "--input", short.to_str().unwrap()]).stderr).unwrap();
     assert!(e.contains("line 1") && e.contains("30 columns"), "{e}");
-    let e = String::from_utf8(hipspine(&["model", "--height-cm", "90"]).stderr).unwrap();
-    assert!(e.contains("--height-cm") && e.contains("100 and 230 cm") && e.contains("90"), "{e}");
+    let ((hlo, hhi), (mlo, mhi)) = (HEIGHT_RANGE_CM, MASS_RANGE_KG);
+    let short_patient = format!("{}", hlo - 10.0);
+    let e = String::from_utf8(hipspine(&["model", "--height-cm", &short_patient]).stderr).unwrap();
+    assert!(e.contains("--height-cm") && e.contains(&format!("{hlo} and {hhi} cm")) && e.contains(&short_patient), "{e}");
     let e = String::from_utf8(hipspine(&["model", "--mass-kg", "heavy"]).stderr).unwrap();
-    assert!(e.contains("--mass-kg") && e.contains("20 and 250 kg") && e.contains("heavy"), "{e}");
+    assert!(e.contains("--mass-kg") && e.contains(&format!("{mlo} and {mhi} kg")) && e.contains("heavy"), "{e}");
     let e = String::from_utf8(hipspine(&["inverse-dynamics"]).stderr).unwrap();
     assert!(e.contains("--input"), "{e}");
     std::fs::remove_file(path).ok();
