@@ -40,7 +40,9 @@ fn every_field_is_in_the_request_and_its_default_is_the_requests() {
         for key in f.path.split('.') {
             v = &v[key];
         }
-        assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: the schema's default is not the request's", f.name);
+        // the schema reads its defaults from the request's `Default`, so this checks that the
+        // field's `path` and `name` reach that field in the request's JSON (a wrong path gives null)
+        assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: `{}` does not reach the request's field", f.name, f.path);
         assert!(!f.label.is_empty() && !f.flag.is_empty() && f.step > 0.0, "{}", f.name);
     }
     // the names are unique (a name is a page id, a fragment key and an error field)
@@ -48,7 +50,8 @@ fn every_field_is_in_the_request_and_its_default_is_the_requests() {
     names.sort();
     names.dedup();
     assert_eq!(names.len(), schema.fields.len());
-    // the implant the CLI builds from the schema's defaults is exactly Table 9's
+    // the implant in the user's units (degrees rounded to 1e-9, as typed) converts back to the
+    // core's default implant exactly: the rounding loses nothing
     assert_eq!(ImplantInput::default().to_implant().unwrap(), Implant::default());
 }
 
@@ -70,7 +73,8 @@ fn validation_refuses_each_field_outside_its_range_by_name_range_and_value() {
     // NaN (an empty field of the page; JSON writes it as null) is refused by name too
     let mut r = good.clone();
     r.cup.implant.neck_diameter_mm = f64::NAN;
-    assert_eq!(r.validate().unwrap_err().to_string(), "`neck_diameter_mm`: must be greater than 0 and less than head_diameter_mm (28 mm), got NaN");
+    let head = good.cup.implant.head_diameter_mm; // Table 9's 28 mm head
+    assert_eq!(r.validate().unwrap_err().to_string(), format!("`neck_diameter_mm`: must be greater than 0 and less than head_diameter_mm ({head} mm), got NaN"));
     let mut r = good.clone();
     r.motion.segments = f64::NAN;
     assert_eq!(r.validate().unwrap_err().field, "segments");
@@ -82,8 +86,10 @@ fn validation_refuses_each_field_outside_its_range_by_name_range_and_value() {
     let e = with_value(&small_head, &schema, "neck_diameter_mm", 22.0).validate().unwrap_err();
     assert_eq!(e.to_string(), "`neck_diameter_mm`: must be greater than 0 and less than head_diameter_mm (22 mm), got 22");
     // the pair rule names the pair
-    let reversed = with_value(&good, &schema, "inclination_min_deg", 46.0);
-    assert_eq!(reversed.validate().unwrap_err().to_string(), "`inclination_range`: from (46°) must not be above to (45°)");
+    let top = good.cup.inclination_max_deg;
+    let reversed = with_value(&good, &schema, "inclination_min_deg", top + 1.0);
+    assert_eq!(reversed.validate().unwrap_err().to_string(), format!("`inclination_range`: from ({}°) must not be above to ({top}°)", top + 1.0));
+    assert!(with_value(&good, &schema, "inclination_min_deg", top).validate().is_ok(), "a range of one inclination is a range");
 }
 
 #[test]
@@ -118,6 +124,8 @@ fn the_cli_help_and_errors_follow_the_schema() {
 #[test]
 fn changing_one_range_changes_validation_cli_help_and_cli_error() {
     let current = InputSchema::current();
+    let Range::Closed { min: lo, max: hi } = current.field("head_diameter_mm").unwrap().range else { panic!("a closed range") };
+    assert!(lo <= 22.0 && hi >= 38.0, "the test's 38 mm head is inside the current range {lo}…{hi}");
     let mut narrowed = current.clone();
     let head = narrowed.fields.iter_mut().find(|f| f.name == "head_diameter_mm").unwrap();
     head.range = Range::Closed { min: 22.0, max: 36.0 };
@@ -127,7 +135,7 @@ fn changing_one_range_changes_validation_cli_help_and_cli_error() {
     let e = request.validate_with(&narrowed).unwrap_err();
     assert_eq!(e.to_string(), "`head_diameter_mm`: must be between 22 and 36 mm, got 38");
 
-    assert!(cli_help(&current, &["head_diameter_mm"], 0).contains("22 … 40 mm"));
+    assert!(cli_help(&current, &["head_diameter_mm"], 0).contains(&format!("{lo} … {hi} mm")));
     assert!(cli_help(&narrowed, &["head_diameter_mm"], 0).contains("22 … 36 mm"));
     // the neck's help and bound follow the head's
     assert_eq!(narrowed.field("neck_diameter_mm").unwrap().bounds(&narrowed), (0.0, 36.0));
