@@ -389,6 +389,8 @@ fn lewinnek_scan_values_minima_and_impinging_orientations() {
     // A deep flexion (to 125°) impinges in part of the zone.
     let m = motion(95.0, 125.0, 0.0);
     let scan = scan_orientations(&imp, &m, &OrientationGrid::default()).unwrap();
+    // Lewinnek et al. 1978's safe zone, inclination 40 ± 10°, anteversion 15 ± 10°, at the
+    // default 1° step: 21 × 21 orientations from (30°, 5°) to (50°, 25°)
     assert_eq!((scan.anteversion_rad.len(), scan.inclination_rad.len()), (21, 21));
     assert!(close(scan.anteversion_rad[20] / DEG, 25.0, 1e-9) && close(scan.inclination_rad[0] / DEG, 30.0, 1e-9));
     for (k, i, j) in [(0, 0, 0), (30, 20, 20), (57, 3, 11), (100, 12, 0)] {
@@ -420,24 +422,20 @@ fn lewinnek_scan_values_minima_and_impinging_orientations() {
     assert!(close(*g.anteversions().last().unwrap() / DEG, 25.0, 1e-9));
 }
 
+/// The scan's size; its speed is measured by `hipspine bench` (no timed unit tests: a test's
+/// wall time depends on the machine's load, not on the code).
 #[test]
-fn lewinnek_scan_of_100_samples_by_21_by_21_is_fast() {
+fn lewinnek_scan_of_100_samples_by_21_by_21_has_every_value() {
     let imp = Implant::default();
     let n = 100;
     let time: Vec<f64> = (0..n).map(|k| k as f64 * 0.02).collect();
     let hip: Vec<f64> = (0..n).map(|k| (100.0 * (std::f64::consts::PI * k as f64 / (n - 1) as f64).sin()) * DEG).collect();
     let m = HipMotion::from_hip_flexion(time, hip).unwrap();
-    let t0 = std::time::Instant::now();
     let scan = scan_orientations(&imp, &m, &OrientationGrid::default()).unwrap();
-    let ms = t0.elapsed().as_secs_f64() * 1e3;
-    eprintln!("Lewinnek scan 100 × 21 × 21: {ms:.2} ms");
     assert_eq!(scan.aid_rad.len(), 100 * 21 * 21);
-    assert!(ms < 50.0, "{ms} ms");
-    let t0 = std::time::Instant::now();
-    let _ = optimise_cup(&imp, &m, &OptimiserSettings::default()).unwrap();
-    let ms = t0.elapsed().as_secs_f64() * 1e3;
-    eprintln!("optimise_cup (Eq. 11) 100 samples: {ms:.2} ms");
-    assert!(ms < 50.0, "{ms} ms");
+    assert!(scan.aid_rad.iter().all(|v| v.is_finite()));
+    let r = optimise_cup(&imp, &m, &OptimiserSettings::default()).unwrap();
+    assert!(r.min_aid_rad.is_finite());
 }
 
 // ---------------------------------------------------------------- categories (Fig. 14)
@@ -508,6 +506,7 @@ fn cli_cup_commands_take_every_implant_parameter() {
     // and the output names what it was computed with
     assert_eq!(v["implant"]["stem_anteversion_deg"].as_f64(), Some(25.0));
     assert_eq!(v["implant"]["neck_diameter_mm"].as_f64(), Some(10.0));
+    // an option not given is Table 9's (the paper's implant: neck–shaft angle 130°)
     assert_eq!(v["implant"]["neck_shaft_angle_deg"].as_f64(), Some(130.0));
     assert_eq!(v["sitting_knee_deg"].as_f64(), Some(hipspine::sts::DEFAULT_SITTING_KNEE_DEG));
     assert!((cli_min - default_min).abs() > 1.0, "the options changed nothing: {cli_min} vs {default_min}");
@@ -515,14 +514,34 @@ fn cli_cup_commands_take_every_implant_parameter() {
 
 #[test]
 fn cli_implant_options_are_refused_by_name_and_range_before_any_solve() {
+    // The accepted ranges are the schema's (tests/schema.rs checks the wording against a range
+    // of its own); what this test adds is that each command refuses them, before any solve.
+    use hipspine::planner::schema::{InputSchema, Range};
+    let schema = InputSchema::current();
+    let defaults = |other: &str| schema.field(other).map(|f| f.default);
+    // the error `--flag text` gives, as the schema words it (the other field at `other`)
+    let refusal = |name: &str, text: &str, other: &dyn Fn(&str) -> Option<f64>| -> String {
+        let f = schema.field(name).unwrap();
+        f.parse_cli(text, &schema, other).unwrap_err()
+    };
+    // a value above a field's top
+    let above = |name: &str| match schema.field(name).unwrap().range {
+        Range::Closed { max, .. } => format!("{}", max + 10.0),
+        Range::BelowField { .. } => unreachable!(),
+    };
+    let head = schema.field("head_diameter_mm").unwrap().default;
+    let thick_neck = format!("{}", head + 2.0);
+    let (stem, head_big, knee) = (above("stem_anteversion_deg"), above("head_diameter_mm"), above("sitting_knee_deg"));
+    let bigger_head = |_: &str| Some(head + 4.0);
+    let bigger_head_text = format!("{}", head + 4.0);
     for (args, want) in [
-        (vec!["aid", "--neck-mm", "30"], "`--neck-mm` must be greater than 0 and less than `--head-mm` (28 mm), got 30"),
-        (vec!["aid", "--head-mm", "32", "--neck-mm", "-1"], "`--neck-mm` must be greater than 0 and less than `--head-mm` (32 mm), got -1"),
-        (vec!["optimize-cup", "--stem-anteversion", "60"], "`--stem-anteversion` must be between -30 and 45°"),
-        (vec!["lewinnek", "--cup-opening", "abc"], "`--cup-opening` must be a number between 140 and 200°"),
-        (vec!["table10", "--head-mm", "50"], "`--head-mm` must be between 22 and 40 mm"),
-        (vec!["table10", "--sitting-knee", "130"], "`--sitting-knee` must be between 60 and 120°"),
-        (vec!["aid", "--stem-antversion", "20"], "unknown option `--stem-antversion`"),
+        (vec!["aid", "--neck-mm", thick_neck.as_str()], refusal("neck_diameter_mm", &thick_neck, &defaults)),
+        (vec!["aid", "--head-mm", bigger_head_text.as_str(), "--neck-mm", "-1"], refusal("neck_diameter_mm", "-1", &bigger_head)),
+        (vec!["optimize-cup", "--stem-anteversion", stem.as_str()], refusal("stem_anteversion_deg", &stem, &defaults)),
+        (vec!["lewinnek", "--cup-opening", "abc"], refusal("cup_opening_deg", "abc", &defaults)),
+        (vec!["table10", "--head-mm", head_big.as_str()], refusal("head_diameter_mm", &head_big, &defaults)),
+        (vec!["table10", "--sitting-knee", knee.as_str()], refusal("sitting_knee_deg", &knee, &defaults)),
+        (vec!["aid", "--stem-antversion", "20"], "unknown option `--stem-antversion`".to_string()),
     ] {
         // on a 200-segment grid, whose solve takes 20 s or more: a check made after the solve
         // would show in the time
@@ -532,7 +551,7 @@ fn cli_implant_options_are_refused_by_name_and_range_before_any_solve() {
         let out = hipspine(&args);
         assert!(!out.status.success(), "{args:?} must fail");
         let e = String::from_utf8(out.stderr).unwrap();
-        assert!(e.contains(want), "{args:?}: {e}");
+        assert!(e.contains(&want), "{args:?}: {e}");
         assert!(out.stdout.is_empty());
         assert!(t.elapsed().as_secs_f64() < 5.0, "{args:?} was refused only after the solve");
     }
