@@ -431,18 +431,32 @@ mod tests {
 
     #[test]
     fn bad_patients_are_rejected_with_value_and_range() {
-        let e = Patient { height_cm: 99.0, mass_kg: 60.0 }.validate().unwrap_err();
-        assert_eq!(e.to_string(), "`height_cm`: must be between 100 and 230 cm, got 99");
+        // the ends of each range are accepted, just outside is refused naming the range held in
+        // the constant (the message is what the user reads; the numbers are the constant's)
+        let (hlo, hhi) = HEIGHT_RANGE_CM;
+        let (mlo, mhi) = MASS_RANGE_KG;
+        for (h, m) in [(hlo, mlo), (hhi, mhi)] {
+            Patient { height_cm: h, mass_kg: m }.validate().unwrap();
+        }
+        let below = hlo - 0.5;
+        let e = Patient { height_cm: below, mass_kg: 60.0 }.validate().unwrap_err();
+        assert_eq!(e.to_string(), format!("`height_cm`: must be between {hlo} and {hhi} cm, got {below}"));
+        let e = Patient { height_cm: 170.0, mass_kg: mhi + 0.5 }.validate().unwrap_err();
+        assert_eq!(e.field, "mass_kg");
         let e = Patient { height_cm: 170.0, mass_kg: f64::NAN }.validate().unwrap_err();
-        assert!(e.to_string().contains("mass_kg") && e.to_string().contains("20 and 250 kg"));
+        assert!(e.to_string().contains("mass_kg") && e.to_string().contains(&format!("{mlo} and {mhi} kg")));
     }
 
     #[test]
     fn fused_levels_get_a_narrow_range() {
+        // SPEC: a fused level is limited to 1–2° of motion around its posture; an unfused one
+        // keeps its physiological range (White & Panjabi 1990: 12–17° per lumbar level)
         let spine = SpineCondition { stiffness_factor: 1.0, fused: vec![LumbarLevel::L4L3] };
         let m = Model::new(&Patient::default(), &spine).unwrap();
         let b = m.joint_bounds();
-        assert!((b[5].1 - b[5].0 - 1.5f64.to_radians()).abs() < 1e-12);
+        let fused_deg = (b[5].1 - b[5].0).to_degrees();
+        assert!((1.0..=2.0).contains(&fused_deg), "{fused_deg}°");
+        assert!(b[5].0 < 0.0 && b[5].1 > 0.0, "around the posture (q = 0)");
         assert!(b[4].1 - b[4].0 > 10f64.to_radians());
     }
 }
