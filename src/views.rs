@@ -86,6 +86,8 @@ mod tests {
 
     #[test]
     fn spine_unit_view_pairs_flexion_and_extension_by_moment() {
+        // the moments and the paper's model values are Table 7's (5 and 10 N·m; flexion 7.3°,
+        // extension 5.2° at 5 N·m), typed from the paper
         let v = spine_unit(1.0).unwrap();
         assert_eq!(v.table7.rows.len(), 2);
         assert_eq!(v.table7.rows[0].moment_nm, 5.0);

@@ -115,13 +115,21 @@ mod tests {
         assert!(a.recommended.min_aid_deg >= a.clinical.min_aid_deg - 1e-9);
         assert!(a.two_angle.min_aid_deg >= a.recommended.min_aid_deg - 1e-9);
         assert!((40.0..=45.0).contains(&a.recommended.inclination_deg));
+        // Lewinnek et al. 1978's zone (30–50° × 5–25°) in 1° steps
         assert_eq!(a.lewinnek.orientations, 21 * 21);
         assert_eq!(a.map.min_aid_deg.len(), a.map.inclination_deg.len() * a.map.anteversion_deg.len());
-        // the stem either side: more stem anteversion, less cup (about 0.8° per degree)
+        // the stem either side of the one entered: more stem anteversion, less cup, by the trade
+        // Widmer & Zurfluh 2004 found (0.7° of cup per degree of stem; 0.6–0.95 is the range
+        // tests/implant_geometry.rs accepts for their criteria against ours)
         let [lower, higher] = &a.stem_alternatives[..] else { panic!("{:?}", a.stem_alternatives) };
-        assert_eq!((lower.stem_anteversion_deg, higher.stem_anteversion_deg), (10.0, 20.0));
-        assert!(lower.recommended_anteversion_deg > a.recommended.anteversion_deg + 2.5);
-        assert!(higher.recommended_anteversion_deg < a.recommended.anteversion_deg - 2.5);
+        let stem = req.implant.stem_anteversion_deg;
+        assert!(lower.stem_anteversion_deg < stem && higher.stem_anteversion_deg > stem);
+        assert!((stem - lower.stem_anteversion_deg - (higher.stem_anteversion_deg - stem)).abs() < 1e-12, "symmetric");
+        let cup = a.recommended.anteversion_deg;
+        for alt in [lower, higher] {
+            let per_degree = (alt.recommended_anteversion_deg - cup) / (stem - alt.stem_anteversion_deg);
+            assert!((0.6..=0.95).contains(&per_degree), "{per_degree}° of cup per degree of stem");
+        }
         let mut edge = req.clone();
         edge.implant.stem_anteversion_deg = STEM_ANTEVERSION_RANGE_DEG.1;
         let e = analyse_cup(&edge, &flexion_motion(95.0)).unwrap();
