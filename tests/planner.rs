@@ -105,26 +105,43 @@ fn the_seat_height_is_an_input_that_moves_the_recommendation() {
     let now = clock();
     let mut session = PlannerSession::new();
     let req = PlanRequest::default();
-    assert_eq!(req.motion.sitting_knee_deg, hipspine::sts::DEFAULT_SITTING_KNEE_DEG);
     let first = session.plan(&req, &now).unwrap();
-    // a higher chair (knee 90°): a new motion, not the reused one, with less hip flexion and
-    // less anteversion (measured: peak 92.7° vs 98.8°, optimum 25.2° vs 27.8°)
+    // a higher chair (knee 5° less flexed than the default): a new motion, not the reused one
+    let knee = req.motion.sitting_knee_deg;
     let mut higher = req.clone();
-    higher.motion.sitting_knee_deg = 90.0;
+    higher.motion.sitting_knee_deg = knee - 5.0;
     let h = session.plan(&higher, &now).unwrap();
     assert!(h.simulation.converged && !h.simulation.reused_motion);
-    assert!(h.simulation.peak_hip_flexion_deg < first.simulation.peak_hip_flexion_deg - 4.0);
-    assert!(h.cup.recommended.anteversion_deg < first.cup.recommended.anteversion_deg - 1.5);
-    // out of range: named, with the range
+    // seated, the pelvis sits where the spine's passive stiffness puts it whatever the chair
+    // (`sts::sitting_posture`), so the hip flexes exactly 5° less (the thigh turns with the knee)
+    let seated_drop = first.simulation.hip_flexion_deg[0] - h.simulation.hip_flexion_deg[0];
+    assert!((seated_drop - 5.0).abs() < 1e-6, "seated hip flexion falls by {seated_drop}°");
+    // the rise from the higher seat flexes the hip less at its peak too: most of the seated drop
+    // carries into the rise (measured 6.1° for the 5°; 0.8 of it leaves room for the default
+    // mesh's resolution on a difference of two solves)
+    let peak_drop = first.simulation.peak_hip_flexion_deg - h.simulation.peak_hip_flexion_deg;
+    assert!(peak_drop > 0.8 * seated_drop, "peak hip flexion falls by {peak_drop}°");
+    // and the cup follows the peak by the implant's own trade, +3.5–5.5° of anteversion per 10°
+    // of peak flexion on synthetic motions (tests/implant_geometry.rs, rough check): AID depends
+    // on the hip flexion only, not on how the motion was found
+    let cup_drop = first.cup.recommended.anteversion_deg - h.cup.recommended.anteversion_deg;
+    let per_degree = cup_drop / peak_drop;
+    eprintln!("seat {knee}° → {}°: seated hip −{seated_drop:.3}°, peak −{peak_drop:.2}°, cup −{cup_drop:.2}° ({per_degree:.3} per degree)", knee - 5.0);
+    assert!((0.35..=0.55).contains(&per_degree), "{cup_drop}° of cup for {peak_drop}° of peak hip flexion");
+    // out of range: named, with the range the schema gives
+    let schema = hipspine::planner::schema::InputSchema::current();
+    let (lo, hi) = schema.field("sitting_knee_deg").unwrap().bounds(&schema);
     let mut bad = req.clone();
-    bad.motion.sitting_knee_deg = 130.0;
+    bad.motion.sitting_knee_deg = hi + 10.0;
     let e = session.plan(&bad, &now).map(|_| ()).unwrap_err();
     assert_eq!(e.field, "sitting_knee_deg");
-    assert!(e.message.contains("60") && e.message.contains("120"), "{}", e.message);
+    assert!(e.message.contains(&format!("between {lo} and {hi}")), "{}", e.message);
     // a request written before the seat existed still reads, with the seat it was made with
     let mut v = serde_json::to_value(&req).unwrap();
     v["motion"].as_object_mut().unwrap().remove("sitting_knee_deg");
     let old: PlanRequest = serde_json::from_value(v).unwrap();
     assert_eq!(old.motion.sitting_knee_deg, hipspine::planner::LEGACY_SITTING_KNEE_DEG);
+    // the seat was fixed at 100° before it was an input: `git show b6e320c^:src/sts/scenario.rs`
+    // (line 210, `sitting_knee_deg: 100.0`), the commit that made it one
     assert_eq!(hipspine::planner::LEGACY_SITTING_KNEE_DEG, 100.0, "the seat before it was an input");
 }
