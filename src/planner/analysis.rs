@@ -114,7 +114,9 @@ mod tests {
         assert!(a.recommended.min_aid_deg >= a.manual.min_aid_deg - 1e-9);
         assert!(a.recommended.min_aid_deg >= a.clinical.min_aid_deg - 1e-9);
         assert!(a.two_angle.min_aid_deg >= a.recommended.min_aid_deg - 1e-9);
-        assert!((40.0..=45.0).contains(&a.recommended.inclination_deg));
+        // for a sagittal motion θ_AID grows with inclination: the optimum sits at the top of the
+        // range entered (not merely inside the default range)
+        assert!((a.recommended.inclination_deg - req.inclination_max_deg).abs() < 1e-6, "{}", a.recommended.inclination_deg);
         // Lewinnek et al. 1978's zone (30–50° × 5–25°) in 1° steps
         assert_eq!(a.lewinnek.orientations, 21 * 21);
         assert_eq!(a.map.min_aid_deg.len(), a.map.inclination_deg.len() * a.map.anteversion_deg.len());
