@@ -536,13 +536,14 @@ fn positive_joint_angles_follow_the_isb_conventions() {
             assert!((k.lumbar_lordosis - (k0.lumbar_lordosis - 0.1)).abs() < 1e-12);
         }
     }
-    // sitting (knee 90°, hip 68.5° so that PT rises by about 20°): thigh horizontal, hip behind the knee
+    // sitting (knee 90°, hip 68.5°): thigh horizontal, hip behind the knee; the thigh turned 90°
+    // and the hip flexed 68.5° over it, so the pelvis tilts back by 90 − 68.5 = 21.5°
     let mut q = [0.0; N];
     q[1] = 90f64.to_radians();
     q[2] = 68.5f64.to_radians();
     let k = model::kinematics(&m, &q);
     assert!((k.joint_positions[2][1] - k.joint_positions[1][1]).abs() < 1e-12);
-    assert!((k.pelvic_tilt.to_degrees() - 35.0).abs() < 1e-9);
+    assert!(((k.pelvic_tilt - k0.pelvic_tilt).to_degrees() - 21.5).abs() < 1e-9);
     // the foot is a real base of support
     assert!(m.feet.heel_x_m < 0.0 && m.feet.toe_x_m > 0.1);
     for (lo, hi) in m.joint_bounds() {
