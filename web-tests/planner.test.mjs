@@ -30,11 +30,14 @@ test('the page loads, solves in a worker and shows a recommendation', async () =
     assert.match(await s.page.textContent('#rec-orientation'), /^\d+\.\d° \/ \d+\.\d°$/);
     assert.match(await s.page.textContent('#rec-aid'), /^-?\d+\.\d°$/);
     assert.ok(v.cup.recommended.min_aid_deg >= v.cup.clinical.min_aid_deg - 1e-9);
-    // the stem either side of the entered 15°: more stem anteversion, less cup anteversion
+    // the stem either side of the one entered (the schema's default): more stem anteversion, less
+    // cup anteversion; the fact names both and the stem entered
+    const stem = cli(['schema']).fields.find((f) => f.name === 'stem_anteversion_deg').default;
     const [lo, hi] = v.cup.stem_alternatives;
-    assert.deepEqual([lo.stem_anteversion_deg, hi.stem_anteversion_deg], [10, 20]);
+    assert.ok(lo.stem_anteversion_deg < stem && hi.stem_anteversion_deg > stem && stem - lo.stem_anteversion_deg === hi.stem_anteversion_deg - stem, `${lo.stem_anteversion_deg} ${stem} ${hi.stem_anteversion_deg}`);
     assert.ok(lo.recommended_anteversion_deg > v.cup.recommended.anteversion_deg && hi.recommended_anteversion_deg < v.cup.recommended.anteversion_deg);
-    assert.match(await s.page.textContent('#fact-stem'), /stem anteversion of 10° .* 20° .*\(15° entered/);
+    const fact = await s.page.textContent('#fact-stem');
+    assert.ok(fact.includes(`stem anteversion of ${lo.stem_anteversion_deg}° `) && fact.includes(` ${hi.stem_anteversion_deg}° `) && fact.includes(`(${stem}° entered`), fact);
     for (const series of [v.simulation.pelvic_tilt_deg, v.simulation.hip_flexion_deg, v.cup.recommended.aid_deg]) {
       assert.ok(series.every(Number.isFinite), 'a plotted series holds a non-finite value');
     }
@@ -101,13 +104,17 @@ test('an out-of-range value is refused beside its control and the last result is
   try {
     await waitSolves(s.page, 1);
     const good = await view(s.page);
+    // the ranges are the schema's (the CLI prints it): a changed range needs no edit here
+    const schema = cli(['schema']);
+    const range = (name) => schema.fields.find((f) => f.name === name).range;
+    const height = range('height_cm');
     const r = await responses(s.page);
-    await setInput(s.page, '#height_cm', 300);
+    await setInput(s.page, '#height_cm', height.max + 70);
     await waitResponses(s.page, r + 1);
     const err = await s.page.textContent('#err-height_cm');
     assert.match(err, /^Height \(cm\): /, 'the field is named as its label reads');
-    assert.match(err, /100 and 230/);
-    assert.match(err, /300/);
+    assert.ok(err.includes(`${height.min} and ${height.max}`), err);
+    assert.ok(err.includes(String(height.max + 70)), err);
     assert.equal(await s.page.isVisible('#err-height_cm'), true);
     assert.equal(await s.page.getAttribute('#height_cm', 'aria-invalid'), 'true');
     assert.deepEqual((await view(s.page)).cup.recommended, good.cup.recommended, 'the last good result was replaced');
@@ -122,17 +129,24 @@ test('an out-of-range value is refused beside its control and the last result is
 
     // the seat: out of range is named beside its control; a higher chair lowers the anteversion
     const before = await view(s.page);
+    const knee = range('sitting_knee_deg');
+    const seat = Number(await s.page.inputValue('#sitting_knee_deg'));
     const r3 = await responses(s.page);
-    await setInput(s.page, '#sitting_knee_deg', 130);
+    await setInput(s.page, '#sitting_knee_deg', knee.max + 10);
     await waitResponses(s.page, r3 + 1);
-    assert.match(await s.page.textContent('#err-sitting_knee_deg'), /Seat: knee angle seated \(°\).*60 and 120/);
+    const kneeErr = await s.page.textContent('#err-sitting_knee_deg');
+    assert.ok(kneeErr.startsWith('Seat: knee angle seated (°)') && kneeErr.includes(`${knee.min} and ${knee.max}`), kneeErr);
     const r4 = await responses(s.page);
     await setInput(s.page, '#sitting_knee_deg', 90);
     await waitResponses(s.page, r4 + 1);
     assert.equal(await s.page.isVisible('#err-sitting_knee_deg'), false);
     const higher = await view(s.page);
-    assert.ok(higher.cup.recommended.anteversion_deg < before.cup.recommended.anteversion_deg - 2,
-      `${higher.cup.recommended.anteversion_deg} vs ${before.cup.recommended.anteversion_deg}`);
+    // by how much: as tests/planner.rs checks it natively, the cup follows the peak hip flexion
+    // by the implant's own 0.35–0.55° per degree (not a copy of the solve's difference)
+    const peakDrop = before.simulation.peak_hip_flexion_deg - higher.simulation.peak_hip_flexion_deg;
+    const cupDrop = before.cup.recommended.anteversion_deg - higher.cup.recommended.anteversion_deg;
+    assert.ok(seat > 90 && peakDrop > 0.8 * (seat - 90) && cupDrop / peakDrop >= 0.35 && cupDrop / peakDrop <= 0.55,
+      `seat ${seat}° → 90°: peak −${peakDrop}°, cup −${cupDrop}°`);
   } finally { await s.close(); }
 });
 
@@ -144,8 +158,9 @@ test('the map click sets the manual cup; keyboard moves the slider; the URL frag
     assert.equal(await s.page.inputValue('#stiffness_factor'), '1.5');
     assert.equal(await s.page.isChecked('input[name=fused][value="S1-L5"]'), true);
     assert.equal(v.cup.manual.anteversion_deg, 20);
-    // the link has no seat: it was made when the knee was fixed at 100°, and reopens so
-    assert.equal(await s.page.inputValue('#sitting_knee_deg'), '100');
+    // the link has no seat: it was made when the knee was fixed (at 100°, tests/planner.rs says
+    // where that is recorded), and reopens so
+    assert.equal(await s.page.inputValue('#sitting_knee_deg'), String(cli(['schema']).legacy_sitting_knee_deg));
 
     let r = await responses(s.page);
     const box = await s.page.locator('#plot-map').boundingBox();
@@ -228,7 +243,8 @@ test('a link with a value the page cannot use says so, and keeps saying so after
     assert.equal(v.simulation.converged, true);
     // not silently planned as some other spine: named, with the value used instead
     const stiff = await s.page.textContent('#err-stiffness_factor');
-    assert.match(stiff, /Spinal stiffness factor: the link's value `abc` is not a number between 1 and 3; the default \(1\) is planned instead/);
+    const k = cli(['schema']).fields.find((f) => f.name === 'stiffness_factor');
+    assert.ok(stiff.includes(`Spinal stiffness factor: the link's value \`abc\` is not a number between ${k.range.min} and ${k.range.max}; the default (${k.default}) is planned instead`), stiff);
     assert.match(await s.page.textContent('#err-fused'), /XX-L9 is unknown and ignored/);
     assert.equal(await s.page.isVisible('#err-fused'), true);
     assert.match(await s.page.textContent('#status'), /link had a value that could not be used/);
