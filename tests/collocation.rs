@@ -312,8 +312,11 @@ fn cart_pole_swing_up_reaches_the_upright_target() {
         objectives.push(s.objective);
         errors.push(total_error);
     }
-    // The integrated dynamics error (summed over the 4 states, in m and rad) is small and falls
-    // by about 2⁴ when Hermite–Simpson's grid is halved (at least 2³ here).
+    // The integrated dynamics error (summed over the 4 states, in m and rad) falls by about 2⁴
+    // when Hermite–Simpson's grid is halved (at least 2³ here): the order is the claim, checked
+    // against the method's theory. The absolute bounds have no independent source: they are
+    // guard bands at about 1.5× the errors measured (0.33, 0.17, 0.019 in December 2026), kept
+    // to catch a transcription that gets worse without changing its order.
     assert!(errors[0] < 0.5 && errors[1] < 0.25 && errors[2] < 0.03, "{errors:?}");
     assert!(errors[1] / errors[2] > 8.0, "{errors:?}");
     let reference = objectives[2];
