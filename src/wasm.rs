@@ -92,6 +92,15 @@ pub fn draw_stick_figure(canvas: HtmlCanvasElement, plot: JsValue) -> Result<(),
     area.present().map_err(err)
 }
 
+/// Draws the standing and seated radiograph postures (`RadiographFramesPlot` as JSON).
+#[wasm_bindgen]
+pub fn draw_radiograph_frames(canvas: HtmlCanvasElement, plot: JsValue) -> Result<(), JsError> {
+    let plot: crate::plot::RadiographFramesPlot = from_js(plot, "plot")?;
+    let area = canvas_area(canvas)?;
+    crate::plot::draw_radiograph_frames(&area, &plot).map_err(err)?;
+    area.present().map_err(err)
+}
+
 fn now_ms() -> f64 {
     // `performance.now()` on the page and in a worker; `Date.now()` if neither exposes it.
     let global = js_sys::global();

@@ -40,7 +40,13 @@ fn every_field_is_in_the_request_and_its_default_is_the_requests() {
         for key in f.path.split('.') {
             v = &v[key];
         }
-        assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: the schema's default is not the request's", f.name);
+        if f.optional {
+            // absent from a request without it (a radiograph not measured); its default is what
+            // the plan then uses, the model's own value (tests/radiographs.rs)
+            assert!(v[f.name].is_null(), "{}: an optional field is absent from the default request", f.name);
+        } else {
+            assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: the schema's default is not the request's", f.name);
+        }
         assert!(!f.label.is_empty() && !f.flag.is_empty() && f.step > 0.0, "{}", f.name);
     }
     // the names are unique (a name is a page id, a fragment key and an error field)

@@ -193,7 +193,7 @@ impl InputSchema {
             label,
             help: String::new(),
         };
-        let fields = vec![
+        let mut fields = vec![
             f("height_cm", "patient", "patient", "height-cm", "cm", closed(HEIGHT_RANGE_CM), d.patient.height_cm, 1.0, "Height (cm)"),
             f("mass_kg", "patient", "patient", "mass-kg", "kg", closed(MASS_RANGE_KG), d.patient.mass_kg, 0.01, "Body mass (kg)"),
             Field {
@@ -241,6 +241,7 @@ impl InputSchema {
                 ..f("segments", "motion", "advanced", "grid", "", closed((SEGMENTS_RANGE.0 as f64, SEGMENTS_RANGE.1 as f64)), d.motion.segments, 1.0, "Grid segments")
             },
         ];
+        fields.extend(super::schema_radiograph::radiograph_fields());
         let presets = SCENARIO_NAMES
             .iter()
             .map(|n| {
@@ -431,7 +432,8 @@ pub fn cli_help(schema: &InputSchema, names: &[&str], indent: usize) -> String {
             )
         } else {
             let meta = if f.integer { "N" } else { "X" };
-            format!("--{} {meta}  {label}: {} (default {})", f.flag, f.help_range(schema), f.default)
+            let default = if f.optional { format!("optional; the model's {} when not given", f.default) } else { format!("default {}", f.default) };
+            format!("--{} {meta}  {label}: {} ({default})", f.flag, f.help_range(schema))
         };
         out.push_str(&pad);
         out.push_str(&line);

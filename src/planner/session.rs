@@ -244,7 +244,7 @@ impl PlannerSession {
             cup,
             category,
             plots,
-            radiographs: fit.map(|f| crate::radiograph::RadiographView::new(f, &recommended)),
+            radiographs: fit.map(|f| crate::radiograph::RadiographView::new(f, &request.radiographs, &recommended)).transpose()?,
         };
         // Keep a converged solution for the next warm start; after a failure keep the last good one.
         if converged || self.last.is_none() {

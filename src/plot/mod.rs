@@ -12,6 +12,7 @@
 //! - [`draw_time_series`]: angles over % motion (0 % sitting … 100 % standing), cursor, band.
 //! - [`draw_aid_map`]: heat map of the minimum AID over inclination × anteversion.
 //! - [`draw_stick_figure`]: the body at one instant, equal aspect ratio.
+//! - [`draw_radiograph_frames`]: the standing and seated radiograph postures with PT and SS drawn.
 //!
 //! Look: white background, 13 px labels, 14 px titles, the Okabe–Ito palette (colour-blind safe),
 //! the current patient solid and references dashed. Text uses the backend's own font
@@ -19,6 +20,7 @@
 
 mod aid_map;
 mod moment_rotation;
+mod radiograph_frames;
 mod stick_figure;
 mod time_series;
 
@@ -29,6 +31,7 @@ pub use moment_rotation::{
     draw_moment_rotation, render_svg_moment_rotation, BendingDirection, MomentRotationCurve, MomentRotationPlot,
     RomRange, RomValue, TABLE7_EXPERIMENTAL_ROM, TABLE7_MODEL_ROM,
 };
+pub use radiograph_frames::{angle_text, draw_radiograph_frames, render_svg_radiograph_frames, AngleMark, PostureFrame, RadiographFramesPlot};
 pub use stick_figure::{draw_stick_figure, render_svg_stick_figure, BodyPoint, Bone, ChairOutline, StickFigurePlot};
 pub use time_series::{
     draw_time_series, legend_placement, render_svg_time_series, Corner, HighlightMarker, LineKind, ShadedBand,

@@ -1,6 +1,6 @@
 //! Cohorts: one plan per patient row of a CSV (`hipspine batch`).
 //!
-//! Input: a header row naming any subset of [`INPUT_COLUMNS`], then one row per patient; an
+//! Input: a header row naming any subset of [`input_columns`], then one row per patient; an
 //! empty cell is "not measured" (or the default). Output: one row per input row, in the input's
 //! order, with [`OUTPUT_COLUMNS`]; a row that cannot be planned keeps its row number and says
 //! why in `error`, and the batch goes on.
@@ -12,9 +12,10 @@
 //! chunks do not depend on the number of threads, so neither do the results (tested). With
 //! `warm = false` every motion is solved cold, exactly as `hipspine optimize-cup` solves it.
 
-use super::{fit_radiographs, hip_spine_group, Radiographs, FIELDS};
+use super::{fit_radiographs, hip_spine_group, Radiographs};
 use crate::error::InputError;
 use crate::implant::{classify_patient, optimise_cup, scan_orientations, OptimiserSettings, OrientationGrid};
+use crate::planner::schema::InputSchema;
 use crate::planner::ImplantInput;
 use crate::spine::LumbarLevel;
 use crate::sts::{Scenario, SitToStand, StsSettings, StsSolution};
@@ -22,26 +23,19 @@ use crate::sts::{Scenario, SitToStand, StsSettings, StsSolution};
 /// Patients per chunk of warm-started solves.
 pub const CHUNK: usize = 16;
 
-/// The columns a patients CSV may have (any subset, any order), besides the radiograph fields of
-/// [`FIELDS`]: an identifier, the fused levels (`S1-L5;L5-L4`, separated by `;`, `|` or spaces),
-/// the stiffness factor (used only when no seated measurement is given), the patient's size,
-/// the seat (knee flexion seated) and the implant (Table 9 defaults).
-pub const INPUT_COLUMNS: [&str; 14] = [
-    "id",
-    "fused_levels",
-    "stiffness_factor",
-    "height_cm",
-    "mass_kg",
-    "sitting_knee_deg",
-    "head_diameter_mm",
-    "neck_diameter_mm",
-    "cup_opening_deg",
-    "neck_shaft_angle_deg",
-    "stem_flexion_deg",
-    "stem_adduction_deg",
-    "stem_anteversion_deg",
-    "duration_s",
-];
+/// The parts of a plan request whose schema fields are columns of a patients CSV: the
+/// patient's size, the spine (the stiffness factor, used only when no seated measurement is
+/// given), the motion (seat, duration, grid), the implant (Table 9 defaults) and the radiographs.
+pub const INPUT_PATHS: [&str; 5] = ["patient", "spine", "motion", "cup.implant", crate::planner::RADIOGRAPHS];
+
+/// The columns a patients CSV may have (any subset, any order): an identifier, the fused levels
+/// (`S1-L5;L5-L4`, separated by `;`, `|` or spaces) and every field of the input schema in
+/// [`INPUT_PATHS`], by its schema name (`pi_deg`, `height_cm`, `stem_anteversion_deg`, …).
+pub fn input_columns() -> Vec<&'static str> {
+    let schema = InputSchema::current();
+    let fields = schema.fields.iter().filter(|f| INPUT_PATHS.contains(&f.path)).map(|f| f.name);
+    ["id", "fused_levels"].into_iter().chain(fields).collect()
+}
 
 /// The output columns.
 pub const OUTPUT_COLUMNS: [&str; 27] = [
@@ -105,10 +99,10 @@ pub fn parse_patients_csv(text: &str) -> Result<Vec<Result<PatientRow, (usize, S
         return Err(InputError::new("input", "the CSV is empty (it needs a header row)"));
     };
     let names: Vec<String> = header.split(',').map(|h| h.trim().to_string()).collect();
+    let columns = input_columns();
     for (i, n) in names.iter().enumerate() {
-        if !INPUT_COLUMNS.contains(&n.as_str()) && !FIELDS.iter().any(|f| f.0 == n) {
-            let all: Vec<&str> = INPUT_COLUMNS.iter().copied().chain(FIELDS.iter().map(|f| f.0)).collect();
-            return Err(InputError::new("input", format!("unknown column `{n}`; the columns are {}", all.join(", "))));
+        if !columns.contains(&n.as_str()) {
+            return Err(InputError::new("input", format!("unknown column `{n}`; the columns are {}", columns.join(", "))));
         }
         if names[..i].contains(n) {
             return Err(InputError::new("input", format!("column `{n}` appears twice")));
@@ -130,11 +124,20 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
         settings: StsSettings::default(),
         implant: ImplantInput::default(),
     };
+    let schema = InputSchema::current();
     for (name, cell) in names.iter().zip(cells) {
         if cell.is_empty() {
             continue;
         }
-        let num = || cell.parse::<f64>().map_err(|_| format!("`{name}`: not a number: `{cell}`"));
+        // a number, checked against its schema field (a field related to another one, the neck
+        // to the head, is checked with the whole row by the implant's validation)
+        let num = || -> Result<f64, String> {
+            let v = cell.parse::<f64>().map_err(|_| format!("`{name}`: not a number: `{cell}`"))?;
+            if let Some(f) = schema.field(name) {
+                f.check(v, &|_| None).map_err(|e| e.to_string())?;
+            }
+            Ok(v)
+        };
         match name.as_str() {
             "id" => p.id = cell.to_string(),
             "fused_levels" => {
@@ -153,6 +156,7 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
             "height_cm" => p.scenario.height_cm = num()?,
             "mass_kg" => p.scenario.mass_kg = num()?,
             "duration_s" => p.scenario.duration_s = num()?,
+            "segments" => p.scenario.segments = num()? as usize,
             "sitting_knee_deg" => p.settings.sitting_knee_deg = num()?,
             "head_diameter_mm" => p.implant.head_diameter_mm = num()?,
             "neck_diameter_mm" => p.implant.neck_diameter_mm = num()?,
@@ -239,11 +243,7 @@ pub struct BatchOptions {
 
 /// Plans every row (see the module docs); `progress` is called with the number of patients done
 /// (from any worker). The results are in the input's order, one per row.
-pub fn run_batch(
-    rows: &[Result<PatientRow, (usize, String)>],
-    options: BatchOptions,
-    progress: &(dyn Fn(usize) + Sync),
-) -> Vec<PatientResult> {
+pub fn run_batch(rows: &[Result<PatientRow, (usize, String)>], options: BatchOptions, progress: &(dyn Fn(usize) + Sync)) -> Vec<PatientResult> {
     let mut results: Vec<PatientResult> = rows
         .iter()
         .map(|r| match r {

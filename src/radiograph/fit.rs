@@ -266,10 +266,11 @@ pub fn fit_radiographs(scenario: &Scenario, settings: &StsSettings, radiographs:
     if let Some(pfa) = r.pfa_sitting_deg {
         let pt_sit_model = pt_stand + recline + total_deg;
         let knee = 180.0 - pfa + pt_sit_model + settings.sitting_ankle_deg;
-        if !(60.0..=120.0).contains(&knee) {
+        let (klo, khi) = crate::sts::scenario::SITTING_KNEE_RANGE_DEG;
+        if !(klo..=khi).contains(&knee) {
             return Err(InputError::new(
                 "pfa_sitting_deg",
-                format!("with the seated PT of {pt_sit_model:.1}° it needs a seat with the knee at {knee:.1}°; the model's seats span 60–120° of knee flexion"),
+                format!("with the seated PT of {pt_sit_model:.1}° it needs a seat with the knee at {knee:.1}°; the model's seats span {klo}–{khi}° of knee flexion"),
             ));
         }
         settings.sitting_knee_deg = knee;
@@ -285,8 +286,8 @@ pub fn fit_radiographs(scenario: &Scenario, settings: &StsSettings, radiographs:
     let model = Model::with_shape(&scenario.patient(), &scenario.spine(), &scenario.shape())?;
     let params = model_parameters(&model, &settings);
     let mut comparisons = Vec::new();
-    for ((name, _, _), v) in super::FIELDS.iter().zip(r.values()) {
-        if let (Some(measured), Some(m)) = (v, params.get(name)) {
+    for name in Radiographs::names() {
+        if let (Some(measured), Some(m)) = (r.get(name), params.get(name)) {
             comparisons.push(Comparison { parameter: name.to_string(), measured, model: m, residual: measured - m });
         }
     }

@@ -23,6 +23,7 @@
 
 pub mod batch;
 pub mod fit;
+pub mod frames;
 pub mod groups;
 
 pub use fit::{fit_radiographs, Comparison, MobilityMeasure, RadiographFit};
@@ -59,22 +60,6 @@ pub struct Radiographs {
     pub reference_tilt_deg: Option<f64>,
 }
 
-/// Every field: its name (JSON, CSV header; the CLI flag is the same with dashes), its accepted
-/// range (deg) and what it is. The ranges refuse only impossible values: they are wider than
-/// the asymptomatic and the THA cohorts' spans (Mac-Thiong et al. 2011: PI mean ± 2 SD 32–74°,
-/// PT 0–27°; Endo et al. 2012 and Ochi et al. 2016 seated values lie well inside).
-pub const FIELDS: [(&str, (f64, f64), &str); 9] = [
-    ("pi_deg", (20.0, 100.0), "pelvic incidence"),
-    ("ss_standing_deg", (-10.0, 80.0), "sacral slope, standing"),
-    ("pt_standing_deg", (-10.0, 40.0), "pelvic tilt, standing"),
-    ("ll_standing_deg", (0.0, 100.0), "lumbar lordosis L1–S1, standing"),
-    ("ss_sitting_deg", (-30.0, 80.0), "sacral slope, seated"),
-    ("pt_sitting_deg", (-10.0, 70.0), "pelvic tilt, seated"),
-    ("ll_sitting_deg", (-40.0, 100.0), "lumbar lordosis L1–S1, seated"),
-    ("pfa_sitting_deg", (60.0, 180.0), "pelvic–femoral angle, seated"),
-    ("reference_tilt_deg", (-40.0, 60.0), "pelvic tilt of the table or navigation reference"),
-];
-
 /// PI = PT + SS: when all three are entered (or PI and both seated angles), they must agree
 /// within this (deg). 6° is the largest measurement error reported for PI, PT and SS on
 /// lateral radiographs, as quoted by Janusz et al. 2016 (Eur Spine J 25:3622, "≥ 6°, the
@@ -83,55 +68,62 @@ pub const FIELDS: [(&str, (f64, f64), &str); 9] = [
 pub const CLOSURE_TOLERANCE_DEG: f64 = 6.0;
 
 impl Radiographs {
-    /// The values in [`FIELDS`] order.
-    pub fn values(&self) -> [Option<f64>; 9] {
+    /// Every field by its JSON name (the schema's name), in the struct's order.
+    fn slots(&mut self) -> [(&'static str, &mut Option<f64>); 9] {
         [
-            self.pi_deg,
-            self.ss_standing_deg,
-            self.pt_standing_deg,
-            self.ll_standing_deg,
-            self.ss_sitting_deg,
-            self.pt_sitting_deg,
-            self.ll_sitting_deg,
-            self.pfa_sitting_deg,
-            self.reference_tilt_deg,
+            ("pi_deg", &mut self.pi_deg),
+            ("ss_standing_deg", &mut self.ss_standing_deg),
+            ("pt_standing_deg", &mut self.pt_standing_deg),
+            ("ll_standing_deg", &mut self.ll_standing_deg),
+            ("ss_sitting_deg", &mut self.ss_sitting_deg),
+            ("pt_sitting_deg", &mut self.pt_sitting_deg),
+            ("ll_sitting_deg", &mut self.ll_sitting_deg),
+            ("pfa_sitting_deg", &mut self.pfa_sitting_deg),
+            ("reference_tilt_deg", &mut self.reference_tilt_deg),
         ]
     }
 
-    /// Sets a field by its name in [`FIELDS`]; `false` for an unknown name.
+    /// The fields' names, in the struct's (and the schema's) order.
+    pub fn names() -> [&'static str; 9] {
+        Radiographs::default().slots().map(|(n, _)| n)
+    }
+
+    /// The value of the field called `name` (`None`: not entered, or no such field).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.clone().slots().into_iter().find(|(n, _)| *n == name).and_then(|(_, v)| *v)
+    }
+
+    /// Sets the field called `name`; `false` for an unknown name.
     pub fn set(&mut self, name: &str, value: Option<f64>) -> bool {
-        let slot = match name {
-            "pi_deg" => &mut self.pi_deg,
-            "ss_standing_deg" => &mut self.ss_standing_deg,
-            "pt_standing_deg" => &mut self.pt_standing_deg,
-            "ll_standing_deg" => &mut self.ll_standing_deg,
-            "ss_sitting_deg" => &mut self.ss_sitting_deg,
-            "pt_sitting_deg" => &mut self.pt_sitting_deg,
-            "ll_sitting_deg" => &mut self.ll_sitting_deg,
-            "pfa_sitting_deg" => &mut self.pfa_sitting_deg,
-            "reference_tilt_deg" => &mut self.reference_tilt_deg,
-            _ => return false,
-        };
-        *slot = value;
-        true
+        match self.slots().into_iter().find(|(n, _)| *n == name) {
+            Some((_, slot)) => {
+                *slot = value;
+                true
+            }
+            None => false,
+        }
     }
 
     /// No measurement of the patient at all (the reference tilt does not count: it is about the
     /// operating room, not the spine).
     pub fn is_empty(&self) -> bool {
-        self.values()[..8].iter().all(Option::is_none)
+        Radiographs { reference_tilt_deg: None, ..self.clone() }.is_blank()
     }
 
     /// Nothing entered at all, not even the reference tilt.
     pub fn is_blank(&self) -> bool {
-        self.values().iter().all(Option::is_none)
+        *self == Radiographs::default()
     }
 
-    /// Each given value finite and within its range of [`FIELDS`]; the error names the field.
+    /// Each given value against its field of the input schema (`planner::schema`, the one place
+    /// the ranges are written): finite and within its range; the error names the field, the range
+    /// and the value.
     pub fn validate(&self) -> Result<(), InputError> {
-        for ((name, (lo, hi), _), v) in FIELDS.iter().zip(self.values()) {
-            if let Some(v) = v {
-                InputError::check_range(name, v, *lo, *hi, "deg")?;
+        let schema = crate::planner::schema::InputSchema::current();
+        for (name, v) in self.clone().slots() {
+            let field = schema.field(name).unwrap_or_else(|| panic!("`{name}` is a field of the schema (planner::schema_radiograph)"));
+            if let Some(v) = *v {
+                field.check(v, &|_| None)?;
             }
         }
         Ok(())
@@ -159,7 +151,8 @@ pub struct SpinopelvicParameters {
 }
 
 impl SpinopelvicParameters {
-    /// The value of a [`FIELDS`] name (`None` for the reference tilt, which the model has not).
+    /// The value of a radiograph field by its name (`None` for the reference tilt, which the model
+    /// has not).
     pub fn get(&self, name: &str) -> Option<f64> {
         Some(match name {
             "pi_deg" => self.pi_deg,
@@ -285,6 +278,11 @@ mod tests {
         let mut r = Radiographs::default();
         assert!(r.set("ss_sitting_deg", Some(20.0)) && !r.set("nope", None));
         assert_eq!(r.ss_sitting_deg, Some(20.0));
+        assert_eq!(r.get("ss_sitting_deg"), Some(20.0));
+        // the struct's fields are the schema's radiograph fields, in its order
+        let schema = crate::planner::schema::InputSchema::current();
+        let in_schema: Vec<&str> = schema.fields.iter().filter(|f| f.path == crate::planner::RADIOGRAPHS).map(|f| f.name).collect();
+        assert_eq!(in_schema, Radiographs::names());
     }
 }
 
@@ -300,16 +298,23 @@ pub struct RadiographView {
     pub functional_sitting_anteversion_deg: f64,
     pub reference_inclination_deg: Option<f64>,
     pub reference_anteversion_deg: Option<f64>,
+    /// The standing and seated postures with PT and SS drawn (`plot::draw_radiograph_frames`).
+    pub frames: crate::plot::RadiographFramesPlot,
+    /// The names of the levels of `fit.sitting_lumbar_flexion_deg` ("S1-L5" … "L1-T12").
+    pub lumbar_levels: Vec<&'static str>,
 }
 
 impl RadiographView {
-    /// The view of `fit` for the recommended cup `recommended` (radiographic, standing pelvis).
-    pub fn new(fit: RadiographFit, recommended: &crate::implant::CupOrientation) -> RadiographView {
+    /// The view of `fit` to the `measured` radiographs for the recommended cup `recommended`
+    /// (radiographic, standing pelvis).
+    pub fn new(fit: RadiographFit, measured: &Radiographs, recommended: &crate::implant::CupOrientation) -> Result<RadiographView, InputError> {
         let m = &fit.model;
         let seated = recommended.tilted((m.pt_sitting_deg - m.pt_standing_deg).to_radians());
         let reference = fit.reference_tilt_deg.map(|t| recommended.tilted((t - m.pt_standing_deg).to_radians()));
         let hip_spine = hip_spine_group(m, fit.measured_pi_minus_ll_deg, fit.measured_delta_ss_deg);
-        RadiographView {
+        Ok(RadiographView {
+            frames: frames::posture_frames(&fit, &|name| measured.get(name))?,
+            lumbar_levels: crate::spine::LumbarLevel::ALL.iter().map(|l| l.name()).collect(),
             rule_anteversion_departure_deg: hip_spine.anteversion_departure_deg(recommended.anteversion_deg()),
             hip_spine,
             functional_sitting_inclination_deg: seated.inclination_deg(),
@@ -317,6 +322,6 @@ impl RadiographView {
             reference_inclination_deg: reference.map(|c| c.inclination_deg()),
             reference_anteversion_deg: reference.map(|c| c.anteversion_deg()),
             fit,
-        }
+        })
     }
 }

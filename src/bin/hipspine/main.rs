@@ -107,7 +107,7 @@ fn help() -> String {
     HELP.replace("SCENARIO_OPTIONS\n", &scenario_args::help(&schema))
         .replace("ACTIVITY_OPTIONS\n", activity_args::HELP)
         .replace("IMPLANT_OPTIONS\n", &format!("{}{}", implant_args::help(&schema), placement_args::HELP))
-        .replace("RADIOGRAPH_OPTIONS\n", radiograph_args::HELP)
+        .replace("RADIOGRAPH_OPTIONS\n", &radiograph_args::help(&schema))
         .replace("FSU_OPTIONS\n", &cli_help(&schema, &["stiffness_factor"], 23))
         .replace("MODEL_OPTIONS\n", &cli_help(&schema, &["height_cm", "mass_kg"], 23))
         .replace("AID_OPTIONS\n", &cli_help(&schema, &["cup_inclination_deg", "cup_anteversion_deg"], 23))

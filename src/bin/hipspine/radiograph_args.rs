@@ -2,28 +2,28 @@
 //! the patient's measured spinopelvic parameters, fitted into the scenario and its postures.
 
 use crate::args::Args;
-use hipspine::radiograph::{fit_radiographs, hip_spine_group, RadiographFit, Radiographs, FIELDS};
+use hipspine::planner::schema::{cli_help, InputSchema};
+use hipspine::planner::RADIOGRAPHS;
+use hipspine::radiograph::{fit_radiographs, hip_spine_group, RadiographFit, Radiographs};
 use hipspine::sts::{Scenario, StsSettings};
 
-pub const HELP: &str = "                     Radiograph options of every motion and cup command (degrees, any subset;
-                     docs/conventions.md): --pi D  --ss-standing D  --pt-standing D  --ll-standing D
-                       --ss-sitting D  --pt-sitting D  --ll-sitting D  --pfa-sitting D (seated
-                       pelvic–femoral angle)  --reference-tilt D (table/navigation pelvic tilt)
-";
-
-/// The flag of a radiograph field: `pi_deg` → `pi`, `ss_standing_deg` → `ss-standing`.
-pub fn flag(field: &str) -> String {
-    field.trim_end_matches("_deg").replace('_', "-")
+/// The lines of `hipspine --help` for the radiograph options: each one's flag, range and help
+/// from the schema.
+pub fn help(schema: &InputSchema) -> String {
+    let names: Vec<&str> = schema.fields.iter().filter(|f| f.path == RADIOGRAPHS).map(|f| f.name).collect();
+    format!(
+        "                     Radiograph options of every motion and cup command (degrees, any subset;\n                     docs/conventions.md):\n{}",
+        cli_help(schema, &names, 23)
+    )
 }
 
-/// The measurements given on the command line (each checked against its range).
+/// The measurements given on the command line (each checked against its schema field).
 pub fn radiographs_from_args(args: &Args) -> Result<Radiographs, String> {
+    let schema = InputSchema::current();
     let mut r = Radiographs::default();
-    for (field, (lo, hi), _) in FIELDS {
-        let name = flag(field);
-        if args.string(&name).is_some() {
-            let v = args.number(&name, 0.0, lo, hi, "°")?;
-            r.set(field, Some(v));
+    for f in schema.fields.iter().filter(|f| f.path == RADIOGRAPHS) {
+        if let Some(text) = args.string(f.flag) {
+            r.set(f.name, Some(f.parse_cli(&text, &schema, &|_| None)?));
         }
     }
     Ok(r)
@@ -32,9 +32,10 @@ pub fn radiographs_from_args(args: &Args) -> Result<Radiographs, String> {
 /// The scenario and postures fitted to the command line's radiographs; `None` without any.
 pub fn fit_from_args(args: &Args, scenario: &Scenario, settings: &StsSettings) -> Result<Option<RadiographFit>, String> {
     let r = radiographs_from_args(args)?;
-    if r.is_empty() && r.reference_tilt_deg.is_none() {
+    if r.is_blank() {
         return Ok(None);
     }
+    let flag = |name: &str| InputSchema::current().field(name).map(|f| f.flag).unwrap_or(name).to_string();
     let fit = fit_radiographs(scenario, settings, &r).map_err(|e| format!("{} (`--{}`)", e, flag(&e.field)))?;
     Ok(Some(fit))
 }
@@ -67,7 +68,10 @@ pub fn fit_line(fit: &RadiographFit) -> String {
         (Some(k), Some(m)) => format!("stiffness factor {k:.3} fitted to {}", if m.name() == "delta_ll" { "ΔLL" } else { "ΔSS" }),
         _ => "stiffness factor not fitted (no seated measurement)".into(),
     };
-    let cmp: Vec<String> =
-        fit.comparisons.iter().map(|c| format!("{} {:.1} (model {:.1}, {:+.1})", c.parameter.trim_end_matches("_deg"), c.measured, c.model, c.residual)).collect();
+    let cmp: Vec<String> = fit
+        .comparisons
+        .iter()
+        .map(|c| format!("{} {:.1} (model {:.1}, {:+.1})", c.parameter.trim_end_matches("_deg"), c.measured, c.model, c.residual))
+        .collect();
     format!("Radiographs: {factor}; Hip–Spine group {} ({}); {}", group.group, group.rule.text, cmp.join(", "))
 }
