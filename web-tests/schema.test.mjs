@@ -25,7 +25,9 @@ const rendered = (page, schema) => page.evaluate((schema) => schema.fields.map((
   return {
     name: f.name,
     type: el.type,
-    min: Number(el.min), max: Number(el.max), step: Number(el.step), value: Number(el.value),
+    // an optional field (a radiograph) is empty, the value used then its placeholder
+    min: Number(el.min), max: Number(el.max), step: Number(el.step), value: el.value === '' ? null : Number(el.value),
+    placeholder: el.placeholder === '' ? null : Number(el.placeholder),
     label: label ? label.firstChild.textContent : null,
     help: document.getElementById(`help-${f.name}`)?.textContent ?? null,
     section: el.closest('.fields')?.dataset.section ?? null,
@@ -35,7 +37,10 @@ const rendered = (page, schema) => page.evaluate((schema) => schema.fields.map((
 function expected(schema, f) {
   const bounds = (g) => g.range.kind === 'closed' ? [g.range.min, g.range.max] : [g.range.min, bounds(schema.fields.find((h) => h.name === g.range.field))[1]];
   const [min, max] = bounds(f);
-  return { name: f.name, type: f.control === 'range' ? 'range' : 'number', min, max, step: f.step, value: f.default, label: f.label, help: f.help, section: f.section };
+  return {
+    name: f.name, type: f.control === 'range' ? 'range' : 'number', min, max, step: f.step,
+    value: f.optional ? null : f.default, placeholder: f.optional ? f.default : null, label: f.label, help: f.help, section: f.section,
+  };
 }
 
 test('every control, preset and fused level is the schema\'s, and the wasm schema is the CLI\'s', async () => {

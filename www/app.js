@@ -81,8 +81,10 @@ function buildControls(schema) {
     input.min = String(min);
     input.max = String(max);
     input.step = String(f.step);
-    input.value = String(f.default);
-    input.defaultValue = String(f.default);
+    // an optional field (a radiograph) starts empty, "not measured"; the value used then is grey
+    input.value = f.optional ? '' : String(f.default);
+    input.defaultValue = input.value;
+    input.placeholder = f.optional ? String(f.default) : '';
     $(`help-${f.name}`).textContent = f.help;
     $(`help-${f.name}`).hidden = !f.help;
   }
@@ -119,7 +121,7 @@ function fieldBounds(schema, f) {
 // The plan's inputs live in the URL fragment (after '#'), which browsers never send to a server.
 function writeFragment() {
   const p = new URLSearchParams();
-  for (const f of SCHEMA.fields) p.set(f.name, $(f.name).value);
+  for (const f of SCHEMA.fields) if (!(f.optional && $(f.name).value === '')) p.set(f.name, $(f.name).value);
   p.set('fused', [...document.querySelectorAll('input[name=fused]:checked')].map((c) => c.value).join(','));
   history.replaceState(null, '', '#' + p.toString());
 }
@@ -323,6 +325,7 @@ function onWorkerMessage(msg) {
     page.errorsSeen = (page.errorsSeen || 0) + 1;
     clearErrors();
     const field = showError(msg.message);
+    if (window.onPlanRefused) window.onPlanRefused(msg.message, field); // www/radiographs.js
     setStatus((field ? 'Input not accepted: ' : 'Error: ') + humanize(msg.message) + (page.lastGood ? ' The last good result is kept (marked stale).' : ''), 'bad');
     $('result-card').classList.toggle('stale', !!page.lastGood);
   }
@@ -351,6 +354,7 @@ function render(view) {
   drawStick(view, cursor);
   fillCard(view);
   if (window.onPlanRendered) window.onPlanRendered(view, inFlight ? inFlight.request : null);
+  if (window.onRadiographsRendered) window.onRadiographsRendered(view); // www/radiographs.js
   $('print-inputs-text').textContent = inputsText(view === page.lastGood ? page.lastGoodRequest : null);
 }
 
@@ -442,6 +446,7 @@ function inputsText(req) {
   const value = (f) => f.path.split('.').reduce((o, k) => (o ? o[k] : undefined), req)?.[f.name];
   const sections = [];
   for (const f of SCHEMA.fields) {
+    if (value(f) == null) continue; // an optional field left empty (a radiograph not measured)
     const legend = document.querySelector(`.fields[data-section="${f.section}"]`)?.closest('fieldset')?.querySelector('legend')?.textContent || f.section;
     let s = sections.find((x) => x.legend === legend);
     if (!s) sections.push(s = { legend, items: [] });
@@ -497,7 +502,7 @@ function download(name, blob) {
 function exportJson() {
   if (!page.lastGood) return;
   // the inputs the shown result was computed from, not the fields as they stand (one may be refused)
-  const out = { inputs: page.lastGoodRequest, simulation: page.lastGood.simulation, cup: page.lastGood.cup, category: page.lastGood.category };
+  const out = { inputs: page.lastGoodRequest, simulation: page.lastGood.simulation, cup: page.lastGood.cup, category: page.lastGood.category, radiographs: page.lastGood.radiographs };
   download('hipspine-plan.json', new Blob([JSON.stringify(out, null, 2)], { type: 'application/json' }));
 }
 
