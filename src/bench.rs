@@ -117,7 +117,9 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
         });
         out.push(Timing { name: "robust cup (min P), freehand".into(), median_ms: robust, note: String::new() });
     }
-    // a small cohort through `radiograph::batch` (fit, warm-started motions, cup): patients/s
+    // a small cohort through `radiograph::batch` (fit, warm-started motions, cup): patients/s,
+    // beside the same patients one at a time, each solved cold on one thread (what one
+    // `hipspine optimize-cup` per patient solves, without its process start and extra outputs)
     {
         let mut csv = String::from("id,pi_deg,pt_standing_deg,ll_standing_deg,pt_sitting_deg,ll_sitting_deg\n");
         for k in 0..8 {
@@ -130,11 +132,17 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
         let results = crate::radiograph::batch::run_batch(&rows, options, &|_| {});
         let ms = now() - t;
         let ok = results.iter().filter(|r| r.error.is_none()).count();
-        out.push(Timing {
-            name: "cohort of 8 patients (batch: fit, motion, cup)".into(),
-            median_ms: ms,
-            note: format!("{:.1} patients/s, {ok}/8 planned, {} threads", 8.0 / (ms / 1e3), options.threads),
-        });
+        let mut note = format!("{:.2} patients/s, {ok}/8 planned, {} threads, warm starts", 8.0 / (ms / 1e3), options.threads);
+        if cfg!(not(target_arch = "wasm32")) {
+            let t = now();
+            for row in &rows {
+                let one = crate::radiograph::batch::run_batch(std::slice::from_ref(row), crate::radiograph::batch::BatchOptions { threads: 1, warm: false }, &|_| {});
+                sink += one.len() as f64;
+            }
+            let cold = now() - t;
+            note += &format!("; one at a time cold, 1 thread: {:.2} patients/s ({:.2}x slower)", 8.0 / (cold / 1e3), cold / ms);
+        }
+        out.push(Timing { name: "cohort of 8 patients (batch: fit, motion, cup)".into(), median_ms: ms, note });
     }
     for activity in crate::activity::Activity::ALL.into_iter().filter(|a| *a != crate::activity::Activity::SitToStand) {
         let (cold, warm, note) = activity_cold_and_warm(now, activity, &normal, &stiffer, &settings);

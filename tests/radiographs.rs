@@ -107,11 +107,19 @@ fn the_batch_loses_no_row_and_does_not_depend_on_the_threads_or_the_warm_starts_
         }
         assert_eq!(w.cells[col("status")], "converged");
     }
-    // a cold batch row is the one-at-a-time cold plan of that patient
-    let p = rows[0].as_ref().unwrap();
-    let fit = fit_radiographs(&p.scenario, &p.settings, &p.radiographs).unwrap();
-    let (ant, _) = recommended_anteversion(&fit.scenario, &fit.settings);
-    assert_eq!(cold[0].cells[col("recommended_anteversion_deg")], format!("{ant:.6}"));
+    // every cold batch row is the one-at-a-time cold plan of that patient, to the printed digit
+    // (`--cold`: what `hipspine optimize-cup` solves); the warm rows above are the same converged
+    // solutions within the solver's tolerance (0.1°), not bit for bit
+    for (i, c) in cold.iter().enumerate() {
+        let Ok(p) = rows[i].as_ref() else { continue };
+        if c.error.is_some() {
+            continue;
+        }
+        let fit = fit_radiographs(&p.scenario, &p.settings, &p.radiographs).unwrap();
+        let (ant, aid) = recommended_anteversion(&fit.scenario, &fit.settings);
+        assert_eq!(c.cells[col("recommended_anteversion_deg")], format!("{ant:.6}"), "row {}", c.row);
+        assert_eq!(c.cells[col("min_aid_deg")], format!("{aid:.6}"), "row {}", c.row);
+    }
 }
 
 fn hipspine(args: &[&str]) -> std::process::Output {

@@ -261,19 +261,7 @@ pub fn run_batch(rows: &[Result<PatientRow, (usize, String)>], options: BatchOpt
             Err(e) => results[*index].error = Some(e),
         }
     }
-    // similar patients next to each other: the same problem structure (fused levels, grid,
-    // duration), then the seated hip (seat, and the pelvis's change standing → seated, which set
-    // the motion's first posture), then the factor
-    prepared.sort_by(|a, b| {
-        let key = |p: &Prepared| (p.fit.scenario.fused_levels.clone(), p.fit.scenario.segments);
-        let hip = |p: &Prepared| p.fit.settings.sitting_knee_deg - (p.fit.model.pt_sitting_deg - p.fit.model.pt_standing_deg);
-        key(a)
-            .cmp(&key(b))
-            .then(a.fit.scenario.duration_s.total_cmp(&b.fit.scenario.duration_s))
-            .then(hip(a).total_cmp(&hip(b)))
-            .then(a.fit.scenario.stiffness_factor.total_cmp(&b.fit.scenario.stiffness_factor))
-            .then(a.index.cmp(&b.index))
-    });
+    let prepared = similarity_order(prepared);
     let chunks: Vec<&[Prepared]> = prepared.chunks(CHUNK).collect();
     let done = std::sync::atomic::AtomicUsize::new(results.iter().filter(|r| r.error.is_some()).count());
     let solved = par_map(&chunks, options.threads, |chunk| {
@@ -305,6 +293,57 @@ pub fn run_batch(rows: &[Result<PatientRow, (usize, String)>], options: BatchOpt
         }
     }
     results
+}
+
+/// What makes two fitted patients' motions alike, in degrees: the seated hip (seat less the
+/// pelvis's recline standing → seated, which set the motion's first posture), the standing pelvis
+/// and lordosis, the pelvic incidence and the spine's total seated flexion (its fitted stiffness).
+fn features(p: &Prepared) -> [f64; 5] {
+    let m = &p.fit.model;
+    let hip = p.fit.settings.sitting_knee_deg - (m.pt_sitting_deg - m.pt_standing_deg);
+    [hip, m.pt_standing_deg, m.ll_standing_deg, m.pi_deg, p.fit.sitting_lumbar_flexion_deg.iter().sum()]
+}
+
+/// The patients in the order they are solved: grouped by problem structure (fused levels, grid,
+/// duration: a warm start needs the same), then within a group a nearest-neighbour chain over
+/// [`features`] (from the patient with the lowest seated hip, each next one the closest not yet
+/// taken; ties by row), so that each warm start comes from a similar patient. Depends only on the
+/// rows, not on the threads.
+fn similarity_order(mut prepared: Vec<Prepared>) -> Vec<Prepared> {
+    let key = |p: &Prepared| (p.fit.scenario.fused_levels.clone(), p.fit.scenario.segments, p.fit.scenario.duration_s.to_bits());
+    prepared.sort_by(|a, b| key(a).cmp(&key(b)).then(features(a)[0].total_cmp(&features(b)[0])).then(a.index.cmp(&b.index)));
+    let mut out: Vec<Prepared> = Vec::with_capacity(prepared.len());
+    let mut rest = prepared;
+    while !rest.is_empty() {
+        // a new group starts at its lowest seated hip (the first of the sorted rest)
+        let mut group: Vec<Prepared> = Vec::new();
+        let k0 = key(&rest[0]);
+        let mut i = 0;
+        while i < rest.len() {
+            if key(&rest[i]) == k0 {
+                group.push(rest.remove(i));
+            } else {
+                i += 1;
+            }
+        }
+        let feats: Vec<[f64; 5]> = group.iter().map(features).collect();
+        let mut taken = vec![false; group.len()];
+        let mut chain = vec![0usize];
+        taken[0] = true;
+        for _ in 1..group.len() {
+            let last = feats[*chain.last().expect("started")];
+            let d = |j: usize| feats[j].iter().zip(&last).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+            let next = (0..group.len())
+                .filter(|&j| !taken[j])
+                .min_by(|&a, &b| d(a).total_cmp(&d(b)).then(group[a].index.cmp(&group[b].index)))
+                .expect("one left");
+            taken[next] = true;
+            chain.push(next);
+        }
+        let mut slots: Vec<Option<Prepared>> = group.into_iter().map(Some).collect();
+        out.extend(chain.into_iter().map(|j| slots[j].take().expect("each once")));
+    }
+    out
 }
 
 /// `f` over `items` on `threads` workers (each taking the next item as it finishes), the results
@@ -377,6 +416,25 @@ pub fn results_csv(results: &[PatientResult]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn similar_patients_are_solved_one_after_the_other() {
+        // two structures (no fusion, S1-L5), seated changes far apart and close together
+        let csv = "id,pt_standing_deg,pt_sitting_deg,fused_levels\na,13,40,\nb,13,22,S1-L5\nc,13,21,\nd,13,39,\ne,13,24,S1-L5\nf,13,30,\n";
+        let rows = parse_patients_csv(csv).unwrap();
+        let prepared: Vec<Prepared> = rows
+            .iter()
+            .enumerate()
+            .map(|(index, r)| {
+                let (fit, implant) = prepare(r.as_ref().unwrap()).unwrap();
+                Prepared { index, fit, implant }
+            })
+            .collect();
+        let order: Vec<&str> = similarity_order(prepared).iter().map(|p| rows[p.index].as_ref().unwrap().id.as_str()).collect();
+        // the unfused group first (its key sorts first), from its most reclined seated pelvis (the
+        // lowest seated hip), each next the nearest; then the fused pair
+        assert_eq!(order, vec!["a", "d", "f", "c", "e", "b"]);
+    }
 
     #[test]
     fn bad_rows_are_reported_by_number_and_bad_headers_by_name() {
