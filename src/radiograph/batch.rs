@@ -6,11 +6,20 @@
 //! why in `error`, and the batch goes on.
 //!
 //! Speed: the fits are cheap; the motions are solved on all cores, each worker taking the next
-//! chunk of [`CHUNK`] patients in an order that puts similar patients next to each other (fused
-//! levels, seat, fitted factor), each solve warm-started from the previous patient of its chunk
-//! (capped at [`crate::planner::WARM_START_ITERATION_CAP`] iterations, then a cold solve). The
-//! chunks do not depend on the number of threads, so neither do the results (tested). With
-//! `warm = false` every motion is solved cold, exactly as `hipspine optimize-cup` solves it.
+//! chunk of [`CHUNK`] patients in an order that puts similar patients next to each other (the
+//! same problem structure, then a nearest-neighbour chain, `similarity_order`), each solve
+//! warm-started from the previous patient of its chunk (capped at
+//! [`crate::planner::WARM_START_ITERATION_CAP`] iterations, then a cold solve). The chunks do not
+//! depend on the number of threads, so neither do the results (tested). With `warm = false`
+//! every motion is solved cold, exactly as `hipspine optimize-cup` solves it (tested, to the
+//! printed digit).
+//!
+//! What "the same result" means with warm starts: each warm row is a converged solution of that
+//! patient's own problem, to the solver's tolerance (its `status` and `nlp_tolerance` say so),
+//! and on the tested cohort the same solution as the cold solve within 0.1° of recommended
+//! anteversion. The motion problem is not convex: a start from another patient's motion can end
+//! in a neighbouring local optimum, so on a large cohort a few rows differ more (docs/results.md
+//! gives the count measured); `--cold` reproduces one-at-a-time runs exactly.
 
 use super::{fit_radiographs, hip_spine_group, Radiographs};
 use crate::error::InputError;
