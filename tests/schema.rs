@@ -40,9 +40,15 @@ fn every_field_is_in_the_request_and_its_default_is_the_requests() {
         for key in f.path.split('.') {
             v = &v[key];
         }
-        // the schema reads its defaults from the request's `Default`, so this checks that the
-        // field's `path` and `name` reach that field in the request's JSON (a wrong path gives null)
-        assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: `{}` does not reach the request's field", f.name, f.path);
+        if f.optional {
+            // absent from a request without it (a radiograph not measured); its default is what
+            // the plan then uses, the model's own value (tests/radiographs.rs)
+            assert!(v[f.name].is_null(), "{}: an optional field is absent from the default request", f.name);
+        } else {
+            // the schema reads its defaults from the request's `Default`, so this checks that the
+            // field's `path` and `name` reach that field in the request's JSON (a wrong path gives null)
+            assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: `{}` does not reach the request's field", f.name, f.path);
+        }
         assert!(!f.label.is_empty() && !f.flag.is_empty() && f.step > 0.0, "{}", f.name);
     }
     // the names are unique (a name is a page id, a fragment key and an error field)

@@ -1,20 +1,30 @@
 //! Cohorts: one plan per patient row of a CSV (`hipspine batch`).
 //!
-//! Input: a header row naming any subset of [`INPUT_COLUMNS`], then one row per patient; an
+//! Input: a header row naming any subset of [`input_columns`], then one row per patient; an
 //! empty cell is "not measured" (or the default). Output: one row per input row, in the input's
 //! order, with [`OUTPUT_COLUMNS`]; a row that cannot be planned keeps its row number and says
 //! why in `error`, and the batch goes on.
 //!
 //! Speed: the fits are cheap; the motions are solved on all cores, each worker taking the next
-//! chunk of [`CHUNK`] patients in an order that puts similar patients next to each other (fused
-//! levels, seat, fitted factor), each solve warm-started from the previous patient of its chunk
-//! (capped at [`crate::planner::WARM_START_ITERATION_CAP`] iterations, then a cold solve). The
-//! chunks do not depend on the number of threads, so neither do the results (tested). With
-//! `warm = false` every motion is solved cold, exactly as `hipspine optimize-cup` solves it.
+//! chunk of [`CHUNK`] patients in an order that puts similar patients next to each other (the
+//! same problem structure, then a nearest-neighbour chain, `similarity_order`), each solve
+//! warm-started from the previous patient of its chunk (capped at
+//! [`crate::planner::WARM_START_ITERATION_CAP`] iterations, then a cold solve). The chunks do not
+//! depend on the number of threads, so neither do the results (tested). With `warm = false`
+//! every motion is solved cold, exactly as `hipspine optimize-cup` solves it (tested, to the
+//! printed digit).
+//!
+//! What "the same result" means with warm starts: each warm row is a converged solution of that
+//! patient's own problem, to the solver's tolerance (its `status` and `nlp_tolerance` say so),
+//! and on the tested cohort the same solution as the cold solve within 0.1° of recommended
+//! anteversion. The motion problem is not convex: a start from another patient's motion can end
+//! in a neighbouring local optimum, so on a large cohort a few rows differ more (docs/results.md
+//! gives the count measured); `--cold` reproduces one-at-a-time runs exactly.
 
-use super::{fit_radiographs, hip_spine_group, Radiographs, FIELDS};
+use super::{fit_radiographs, hip_spine_group, Radiographs};
 use crate::error::InputError;
 use crate::implant::{classify_patient, optimise_cup, scan_orientations, OptimiserSettings, OrientationGrid};
+use crate::planner::schema::InputSchema;
 use crate::planner::ImplantInput;
 use crate::spine::LumbarLevel;
 use crate::sts::{Scenario, SitToStand, StsSettings, StsSolution};
@@ -22,26 +32,19 @@ use crate::sts::{Scenario, SitToStand, StsSettings, StsSolution};
 /// Patients per chunk of warm-started solves.
 pub const CHUNK: usize = 16;
 
-/// The columns a patients CSV may have (any subset, any order), besides the radiograph fields of
-/// [`FIELDS`]: an identifier, the fused levels (`S1-L5;L5-L4`, separated by `;`, `|` or spaces),
-/// the stiffness factor (used only when no seated measurement is given), the patient's size,
-/// the seat (knee flexion seated) and the implant (Table 9 defaults).
-pub const INPUT_COLUMNS: [&str; 14] = [
-    "id",
-    "fused_levels",
-    "stiffness_factor",
-    "height_cm",
-    "mass_kg",
-    "sitting_knee_deg",
-    "head_diameter_mm",
-    "neck_diameter_mm",
-    "cup_opening_deg",
-    "neck_shaft_angle_deg",
-    "stem_flexion_deg",
-    "stem_adduction_deg",
-    "stem_anteversion_deg",
-    "duration_s",
-];
+/// The parts of a plan request whose schema fields are columns of a patients CSV: the
+/// patient's size, the spine (the stiffness factor, used only when no seated measurement is
+/// given), the motion (seat, duration, grid), the implant (Table 9 defaults) and the radiographs.
+pub const INPUT_PATHS: [&str; 5] = ["patient", "spine", "motion", "cup.implant", crate::planner::RADIOGRAPHS];
+
+/// The columns a patients CSV may have (any subset, any order): an identifier, the fused levels
+/// (`S1-L5;L5-L4`, separated by `;`, `|` or spaces) and every field of the input schema in
+/// [`INPUT_PATHS`], by its schema name (`pi_deg`, `height_cm`, `stem_anteversion_deg`, …).
+pub fn input_columns() -> Vec<&'static str> {
+    let schema = InputSchema::current();
+    let fields = schema.fields.iter().filter(|f| INPUT_PATHS.contains(&f.path)).map(|f| f.name);
+    ["id", "fused_levels"].into_iter().chain(fields).collect()
+}
 
 /// The output columns.
 pub const OUTPUT_COLUMNS: [&str; 27] = [
@@ -105,10 +108,10 @@ pub fn parse_patients_csv(text: &str) -> Result<Vec<Result<PatientRow, (usize, S
         return Err(InputError::new("input", "the CSV is empty (it needs a header row)"));
     };
     let names: Vec<String> = header.split(',').map(|h| h.trim().to_string()).collect();
+    let columns = input_columns();
     for (i, n) in names.iter().enumerate() {
-        if !INPUT_COLUMNS.contains(&n.as_str()) && !FIELDS.iter().any(|f| f.0 == n) {
-            let all: Vec<&str> = INPUT_COLUMNS.iter().copied().chain(FIELDS.iter().map(|f| f.0)).collect();
-            return Err(InputError::new("input", format!("unknown column `{n}`; the columns are {}", all.join(", "))));
+        if !columns.contains(&n.as_str()) {
+            return Err(InputError::new("input", format!("unknown column `{n}`; the columns are {}", columns.join(", "))));
         }
         if names[..i].contains(n) {
             return Err(InputError::new("input", format!("column `{n}` appears twice")));
@@ -130,11 +133,20 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
         settings: StsSettings::default(),
         implant: ImplantInput::default(),
     };
+    let schema = InputSchema::current();
     for (name, cell) in names.iter().zip(cells) {
         if cell.is_empty() {
             continue;
         }
-        let num = || cell.parse::<f64>().map_err(|_| format!("`{name}`: not a number: `{cell}`"));
+        // a number, checked against its schema field (a field related to another one, the neck
+        // to the head, is checked with the whole row by the implant's validation)
+        let num = || -> Result<f64, String> {
+            let v = cell.parse::<f64>().map_err(|_| format!("`{name}`: not a number: `{cell}`"))?;
+            if let Some(f) = schema.field(name) {
+                f.check(v, &|_| None).map_err(|e| e.to_string())?;
+            }
+            Ok(v)
+        };
         match name.as_str() {
             "id" => p.id = cell.to_string(),
             "fused_levels" => {
@@ -153,6 +165,7 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
             "height_cm" => p.scenario.height_cm = num()?,
             "mass_kg" => p.scenario.mass_kg = num()?,
             "duration_s" => p.scenario.duration_s = num()?,
+            "segments" => p.scenario.segments = num()? as usize,
             "sitting_knee_deg" => p.settings.sitting_knee_deg = num()?,
             "head_diameter_mm" => p.implant.head_diameter_mm = num()?,
             "neck_diameter_mm" => p.implant.neck_diameter_mm = num()?,
@@ -239,11 +252,7 @@ pub struct BatchOptions {
 
 /// Plans every row (see the module docs); `progress` is called with the number of patients done
 /// (from any worker). The results are in the input's order, one per row.
-pub fn run_batch(
-    rows: &[Result<PatientRow, (usize, String)>],
-    options: BatchOptions,
-    progress: &(dyn Fn(usize) + Sync),
-) -> Vec<PatientResult> {
+pub fn run_batch(rows: &[Result<PatientRow, (usize, String)>], options: BatchOptions, progress: &(dyn Fn(usize) + Sync)) -> Vec<PatientResult> {
     let mut results: Vec<PatientResult> = rows
         .iter()
         .map(|r| match r {
@@ -261,19 +270,7 @@ pub fn run_batch(
             Err(e) => results[*index].error = Some(e),
         }
     }
-    // similar patients next to each other: the same problem structure (fused levels, grid,
-    // duration), then the seated hip (seat, and the pelvis's change standing → seated, which set
-    // the motion's first posture), then the factor
-    prepared.sort_by(|a, b| {
-        let key = |p: &Prepared| (p.fit.scenario.fused_levels.clone(), p.fit.scenario.segments);
-        let hip = |p: &Prepared| p.fit.settings.sitting_knee_deg - (p.fit.model.pt_sitting_deg - p.fit.model.pt_standing_deg);
-        key(a)
-            .cmp(&key(b))
-            .then(a.fit.scenario.duration_s.total_cmp(&b.fit.scenario.duration_s))
-            .then(hip(a).total_cmp(&hip(b)))
-            .then(a.fit.scenario.stiffness_factor.total_cmp(&b.fit.scenario.stiffness_factor))
-            .then(a.index.cmp(&b.index))
-    });
+    let prepared = similarity_order(prepared);
     let chunks: Vec<&[Prepared]> = prepared.chunks(CHUNK).collect();
     let done = std::sync::atomic::AtomicUsize::new(results.iter().filter(|r| r.error.is_some()).count());
     let solved = par_map(&chunks, options.threads, |chunk| {
@@ -305,6 +302,57 @@ pub fn run_batch(
         }
     }
     results
+}
+
+/// What makes two fitted patients' motions alike, in degrees: the seated hip (seat less the
+/// pelvis's recline standing → seated, which set the motion's first posture), the standing pelvis
+/// and lordosis, the pelvic incidence and the spine's total seated flexion (its fitted stiffness).
+fn features(p: &Prepared) -> [f64; 5] {
+    let m = &p.fit.model;
+    let hip = p.fit.settings.sitting_knee_deg - (m.pt_sitting_deg - m.pt_standing_deg);
+    [hip, m.pt_standing_deg, m.ll_standing_deg, m.pi_deg, p.fit.sitting_lumbar_flexion_deg.iter().sum()]
+}
+
+/// The patients in the order they are solved: grouped by problem structure (fused levels, grid,
+/// duration: a warm start needs the same), then within a group a nearest-neighbour chain over
+/// [`features`] (from the patient with the lowest seated hip, each next one the closest not yet
+/// taken; ties by row), so that each warm start comes from a similar patient. Depends only on the
+/// rows, not on the threads.
+fn similarity_order(mut prepared: Vec<Prepared>) -> Vec<Prepared> {
+    let key = |p: &Prepared| (p.fit.scenario.fused_levels.clone(), p.fit.scenario.segments, p.fit.scenario.duration_s.to_bits());
+    prepared.sort_by(|a, b| key(a).cmp(&key(b)).then(features(a)[0].total_cmp(&features(b)[0])).then(a.index.cmp(&b.index)));
+    let mut out: Vec<Prepared> = Vec::with_capacity(prepared.len());
+    let mut rest = prepared;
+    while !rest.is_empty() {
+        // a new group starts at its lowest seated hip (the first of the sorted rest)
+        let mut group: Vec<Prepared> = Vec::new();
+        let k0 = key(&rest[0]);
+        let mut i = 0;
+        while i < rest.len() {
+            if key(&rest[i]) == k0 {
+                group.push(rest.remove(i));
+            } else {
+                i += 1;
+            }
+        }
+        let feats: Vec<[f64; 5]> = group.iter().map(features).collect();
+        let mut taken = vec![false; group.len()];
+        let mut chain = vec![0usize];
+        taken[0] = true;
+        for _ in 1..group.len() {
+            let last = feats[*chain.last().expect("started")];
+            let d = |j: usize| feats[j].iter().zip(&last).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+            let next = (0..group.len())
+                .filter(|&j| !taken[j])
+                .min_by(|&a, &b| d(a).total_cmp(&d(b)).then(group[a].index.cmp(&group[b].index)))
+                .expect("one left");
+            taken[next] = true;
+            chain.push(next);
+        }
+        let mut slots: Vec<Option<Prepared>> = group.into_iter().map(Some).collect();
+        out.extend(chain.into_iter().map(|j| slots[j].take().expect("each once")));
+    }
+    out
 }
 
 /// `f` over `items` on `threads` workers (each taking the next item as it finishes), the results
@@ -377,6 +425,25 @@ pub fn results_csv(results: &[PatientResult]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn similar_patients_are_solved_one_after_the_other() {
+        // two structures (no fusion, S1-L5), seated changes far apart and close together
+        let csv = "id,pt_standing_deg,pt_sitting_deg,fused_levels\na,13,40,\nb,13,22,S1-L5\nc,13,21,\nd,13,39,\ne,13,24,S1-L5\nf,13,30,\n";
+        let rows = parse_patients_csv(csv).unwrap();
+        let prepared: Vec<Prepared> = rows
+            .iter()
+            .enumerate()
+            .map(|(index, r)| {
+                let (fit, implant) = prepare(r.as_ref().unwrap()).unwrap();
+                Prepared { index, fit, implant }
+            })
+            .collect();
+        let order: Vec<&str> = similarity_order(prepared).iter().map(|p| rows[p.index].as_ref().unwrap().id.as_str()).collect();
+        // the unfused group first (its key sorts first), from its most reclined seated pelvis (the
+        // lowest seated hip), each next the nearest; then the fused pair
+        assert_eq!(order, vec!["a", "d", "f", "c", "e", "b"]);
+    }
 
     #[test]
     fn bad_rows_are_reported_by_number_and_bad_headers_by_name() {
