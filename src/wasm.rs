@@ -166,6 +166,52 @@ impl Planner {
     }
 }
 
+/// One activity's solver for a page worker (one worker per chosen activity, each with its own
+/// warm start): `new ActivityPlanner("pick-up")`.
+#[wasm_bindgen]
+pub struct ActivityPlanner {
+    session: crate::activity::view::ActivitySession,
+}
+
+#[wasm_bindgen]
+impl ActivityPlanner {
+    /// The planner of the activity called `name` (an error names the accepted names).
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: &str) -> Result<ActivityPlanner, JsError> {
+        let activity = crate::activity::Activity::parse("activity", name).map_err(err)?;
+        Ok(ActivityPlanner { session: crate::activity::view::ActivitySession::new(activity) })
+    }
+
+    /// Forgets the warm start (the next plan is a cold solve, as the CLI's).
+    pub fn reset(&mut self) {
+        self.session.reset();
+    }
+
+    /// Solves this activity for `request` (a `PlanRequest`) and returns its `ActivityView`.
+    pub fn plan(&mut self, request: JsValue, progress: Option<js_sys::Function>) -> Result<JsValue, JsError> {
+        let request: crate::planner::PlanRequest = from_js(request, "request")?;
+        self.session.set_progress(progress.map(|f| {
+            Box::new(move |iteration: usize| {
+                if iteration % 5 == 0 {
+                    let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(iteration as f64));
+                }
+            }) as Box<dyn FnMut(usize)>
+        }));
+        to_js(&self.session.plan(&request, &now_ms).map_err(err)?)
+    }
+}
+
+/// The cup for the union of the chosen activities (`UnionView`): `request` a `PlanRequest` (its
+/// `cup`), `motions` a list of `{activity, time_s, hip_flexion_deg, pelvic_tilt_deg, status,
+/// peak_hip_flexion_deg}` (an `ActivityView` or the sit-to-stand's `SimulationView` with its
+/// activity named). Eq. (11) over the union runs in the core (`activity::view::union_view`).
+#[wasm_bindgen]
+pub fn activity_union(request: JsValue, motions: JsValue) -> Result<JsValue, JsError> {
+    let request: crate::planner::PlanRequest = from_js(request, "request")?;
+    let motions: Vec<crate::activity::view::MotionOfActivity> = from_js(motions, "motions")?;
+    to_js(&crate::activity::view::union_view(&request.cup, &motions).map_err(err)?)
+}
+
 /// The placement techniques, their presets and every field's range (`PlacementInputs`).
 #[wasm_bindgen]
 pub fn placement_inputs() -> Result<JsValue, JsError> {

@@ -43,47 +43,69 @@ fn get(a: Activity, name: &str) -> &'static ActivitySolution {
 /// pass every check below like the others. The list stays so that a regression names the case.
 const INFEASIBLE: [(Activity, &str); 0] = [];
 
+/// The sit-to-stand's physical checks on one solved activity: converged, COP in the foot, the
+/// seat pushing only while in contact, fused levels within their range, the optimal torques
+/// reproducing the motion under forward dynamics, at rest at both ends. Every failure, named.
+fn physical_check_failures(a: Activity, name: &str, s: &ActivitySolution) -> Vec<String> {
+    let mut bad = Vec::new();
+    let r = &s.result.result;
+    let segs = s.solution.ocp.segments;
+    let tag = format!("{} {name} ({segs} segments)", a.name());
+    macro_rules! fail {
+        ($($t:tt)*) => { bad.push(format!("{tag}: {}", format!($($t)*))) };
+    }
+    if !r.status.is_converged() {
+        fail!("ended {}", r.status);
+        return bad;
+    }
+    let feet = &s.solution.problem.functions.model.feet;
+    if let Some((p, cop)) = r.cop_x_m.iter().enumerate().find(|(_, c)| **c < feet.heel_x_m - 1e-6 || **c > feet.toe_x_m + 1e-6) {
+        fail!("COP {cop} m outside the foot at sample {p}");
+    }
+    for (p, f) in r.seat_force_n.iter().enumerate() {
+        let on = s.result.seat_contact_percent.is_some_and(|[a, b]| r.percent_motion[p] >= a - 1e-9 && r.percent_motion[p] <= b + 1e-9);
+        if *f < -1e-6 || (!on && f.abs() >= 1e-3 * 600.0) {
+            fail!("seat force {f} N at sample {p} (in contact: {on})");
+            break;
+        }
+    }
+    // fused levels within their ±0.75° around the fused angle
+    let f = &s.solution.problem.functions;
+    for (k, &j) in f.fused_joints.iter().enumerate() {
+        let c = s.solution.ocp.state[3 * 10 + k][0];
+        if let Some(q) = s.solution.ocp.state[j].iter().find(|q| (*q - c).abs().to_degrees() > FUSED_HALF_RANGE_DEG + 1e-6) {
+            fail!("fused level off by {:.3}°", (q - c).to_degrees());
+        }
+    }
+    // the optimal torques reproduce the motion under forward dynamics (segment by segment),
+    // RK4 with steps of at most 1 ms: the stiffest passive lumbar mode (small vertebral
+    // inertias on the disc law's steep branch) makes longer steps unstable
+    let h = r.time_s[n_last(r)] / segs as f64;
+    let (eq, _) = forward_simulation_error(&s.solution, (h / 1e-3).ceil() as usize);
+    if eq >= 0.02 {
+        fail!("forward-dynamics angle error {eq} rad");
+    }
+    // at rest at both ends
+    let n = r.time_s.len();
+    if r.joint_velocities_deg_s.values().any(|v| v[0].abs() >= 1e-6 || v[n - 1].abs() >= 1e-6) {
+        fail!("not at rest at both ends");
+    }
+    bad
+}
+
 #[test]
 fn every_activity_converges_and_passes_the_physical_checks() {
+    let mut bad = Vec::new();
     for ((a, name), s) in solved() {
-        let r = &s.result.result;
         if INFEASIBLE.contains(&(*a, name.as_str())) {
-            assert_ne!(r.status, "converged", "{a:?} {name} converges now: update docs/activities.md");
+            let r = &s.result.result;
+            assert!(!r.status.is_converged(), "{a:?} {name} converges now: update docs/activities.md");
             assert!(r.peak_hip_flexion_deg > 119.0, "{a:?} {name}: the last iterate holds the hip near its limit");
             continue;
         }
-        assert_eq!(r.status, "converged", "{a:?} {name}");
-        let feet = &s.solution.problem.functions.model.feet;
-        for (p, cop) in r.cop_x_m.iter().enumerate() {
-            assert!(*cop >= feet.heel_x_m - 1e-6 && *cop <= feet.toe_x_m + 1e-6, "{a:?} {name}: COP {cop} m at {p}");
-        }
-        for (p, f) in r.seat_force_n.iter().enumerate() {
-            assert!(*f >= -1e-6, "{a:?} {name}: seat pulls at {p}: {f}");
-            let on = s.result.seat_contact_percent.is_some_and(|[a, b]| r.percent_motion[p] >= a - 1e-9 && r.percent_motion[p] <= b + 1e-9);
-            if !on {
-                assert!(f.abs() < 1e-3 * 600.0, "{a:?} {name}: seat force {f} N off the seat at {p}");
-            }
-        }
-        // fused levels within their ±0.75° around the fused angle
-        let f = &s.solution.problem.functions;
-        for (k, &j) in f.fused_joints.iter().enumerate() {
-            let c = s.solution.ocp.state[3 * 10 + k][0];
-            for q in &s.solution.ocp.state[j] {
-                assert!((q - c).abs().to_degrees() <= FUSED_HALF_RANGE_DEG + 1e-6, "{a:?} {name}: fused level off by {}", (q - c).to_degrees());
-            }
-        }
-        // the optimal torques reproduce the motion under forward dynamics (segment by segment),
-        // RK4 with steps of at most 1 ms: the stiffest passive lumbar mode (small vertebral
-        // inertias on the disc law's steep branch) makes longer steps unstable
-        let h = r.time_s[n_last(r)] / s.solution.ocp.segments as f64;
-        let (eq, _) = forward_simulation_error(&s.solution, (h / 1e-3).ceil() as usize);
-        assert!(eq < 0.02, "{a:?} {name}: forward-dynamics angle error {eq} rad");
-        // at rest at both ends
-        let n = r.time_s.len();
-        for v in r.joint_velocities_deg_s.values() {
-            assert!(v[0].abs() < 1e-6 && v[n - 1].abs() < 1e-6, "{a:?} {name}");
-        }
+        bad.extend(physical_check_failures(*a, name, s));
     }
+    assert!(bad.is_empty(), "{bad:#?}");
 }
 
 #[test]
@@ -186,8 +208,9 @@ fn warm_start_of_an_activity_after_a_stiffness_change_needs_fewer_iterations() {
     }
 }
 
-/// Every new activity for the eight spines on `segments`: all converge but the documented
-/// [`INFEASIBLE`] pick-ups, which say so.
+/// Every new activity for the eight spines on `segments`: every one converges and passes the
+/// sit-to-stand's physical checks ([`physical_check_failures`]) but the documented
+/// [`INFEASIBLE`] cases, which say so. Prints one line per case (peak hip flexion, iterations).
 fn eight_spines_on(segments: usize) {
     let mut jobs = Vec::new();
     for name in SCENARIO_NAMES {
@@ -199,12 +222,17 @@ fn eight_spines_on(segments: usize) {
     let mut wrong = Vec::new();
     for ((a, sc), r) in jobs.iter().zip(out) {
         let r = r.unwrap();
-        let converged = r.result.result.status == "converged";
-        if converged == INFEASIBLE.contains(&(*a, sc.name.as_str())) {
-            wrong.push(format!("{} {} on {} segments: {}", a.name(), sc.name, sc.segments, r.result.result.status));
+        let res = &r.result.result;
+        eprintln!("{segments:3} segments  {:<22} {:<13} {:<10} {:6.1}° ({} it.)", sc.name, a.name(), res.status, res.peak_hip_flexion_deg, res.iterations);
+        if INFEASIBLE.contains(&(*a, sc.name.as_str())) {
+            if res.status.is_converged() {
+                wrong.push(format!("{} {} on {segments} segments converges now", a.name(), sc.name));
+            }
+            continue;
         }
+        wrong.extend(physical_check_failures(*a, &sc.name, &r));
     }
-    assert!(wrong.is_empty(), "unexpected: {wrong:?}");
+    assert!(wrong.is_empty(), "unexpected: {wrong:#?}");
 }
 
 #[test]
@@ -212,10 +240,11 @@ fn every_activity_converges_for_the_eight_spines_on_the_default_grid() {
     eight_spines_on(hipspine::sts::scenario::DEFAULT_SEGMENTS);
 }
 
-/// The twice-finer grid: written, but not run to completion in this session (the machine was
-/// shared; a first run was stopped after 20 minutes), so its expectation is unverified.
+/// The twice-finer grid (50 segments): the same checks. Ignored in the ordinary run for its time
+/// (32 solves on 50 segments); run it with
+/// `cargo test --test activities -- --ignored twice_finer --nocapture` (docs/activities.md).
 #[test]
-#[ignore = "not run to completion yet: docs/activities.md, Convergence"]
+#[ignore = "32 solves on 50 segments, minutes: run with --ignored (docs/activities.md, Convergence)"]
 fn every_activity_converges_for_the_eight_spines_on_a_twice_finer_grid() {
     eight_spines_on(2 * hipspine::sts::scenario::DEFAULT_SEGMENTS);
 }

@@ -23,8 +23,8 @@ use crate::implant::{
 pub struct ActivityMotion {
     pub activity: Activity,
     pub motion: HipMotion,
-    /// The solve's status ("converged", …) and its peak hip flexion (deg), carried to the report.
-    pub status: String,
+    /// How the solve ended and its peak hip flexion (deg), carried to the report.
+    pub status: crate::sts::SolveStatus,
     pub peak_hip_flexion_deg: f64,
 }
 
@@ -52,7 +52,7 @@ pub struct PerActivityCup {
     /// This activity's optimum evaluated on the union (deg): ≤ the union's `min_aid_deg`.
     pub min_aid_on_union_deg: f64,
     pub peak_hip_flexion_deg: f64,
-    pub status: String,
+    pub status: crate::sts::SolveStatus,
 }
 
 /// The union's recommendation.
@@ -128,7 +128,7 @@ pub fn optimise_cup_for_activities(
             min_aid_deg: own.min_aid_rad.to_degrees(),
             min_aid_on_union_deg: on_union.minimum.aid_rad.to_degrees(),
             peak_hip_flexion_deg: m.peak_hip_flexion_deg,
-            status: m.status.clone(),
+            status: m.status,
         });
     }
     Ok(UnionRecommendation { recommendation: rec, binding, anterior, posterior, per_activity })
@@ -159,7 +159,7 @@ mod tests {
                 (low_deg + (peak_deg - low_deg) * (std::f64::consts::PI * s).sin().powi(2)).to_radians()
             })
             .collect();
-        ActivityMotion { activity, motion: HipMotion::from_hip_flexion(time, hip).unwrap(), status: "converged".into(), peak_hip_flexion_deg: peak_deg }
+        ActivityMotion { activity, motion: HipMotion::from_hip_flexion(time, hip).unwrap(), status: crate::sts::SolveStatus::Converged, peak_hip_flexion_deg: peak_deg }
     }
 
     #[test]

@@ -20,6 +20,7 @@
 
 pub mod cup;
 pub mod table;
+pub mod view;
 
 use crate::collocation::{Guess, OcpProblem};
 use crate::error::InputError;
@@ -80,6 +81,12 @@ impl Activity {
             return Err(InputError::new(field, "must name at least one activity"));
         }
         Ok(out)
+    }
+
+    /// Whether the motion goes between sitting and standing (its ΔSS and ΔLL, standing −
+    /// sitting, are those of its ends); the seated reach and the pick-up end where they start.
+    pub fn changes_posture(self) -> bool {
+        matches!(self, Activity::SitToStand | Activity::StandToSit | Activity::LowChair)
     }
 
     /// Whether the motion starts or ends on the seat with the seat loaded (sit-to-stand,
@@ -161,6 +168,9 @@ impl Default for TaskSettings {
 /// Accepted duration of an activity (s): the sit-to-stand's range.
 pub const ACTIVITY_DURATION_RANGE_S: (f64, f64) = crate::sts::scenario::DURATION_RANGE_S;
 
+/// Accepted knee flexion of the low chair (deg): the seat's range.
+pub const LOW_CHAIR_KNEE_RANGE_DEG: (f64, f64) = crate::sts::scenario::SITTING_KNEE_RANGE_DEG;
+
 impl TaskSettings {
     /// Every field checked; the error names the field, the accepted range and the value.
     pub fn validate(&self) -> Result<(), InputError> {
@@ -174,7 +184,8 @@ impl TaskSettings {
         InputError::check_range("arm_length_fraction", self.arm_length_fraction, 0.3, 0.55, "")?;
         InputError::check_range("shoulder_below_vertex_fraction", self.shoulder_below_vertex_fraction, 0.1, 0.3, "")?;
         InputError::check_range("pick_up_target_ahead_of_toes_m", self.pick_up_target_ahead_of_toes_m, 0.0, 0.5, "m")?;
-        InputError::check_range("low_chair_knee_deg", self.low_chair_knee_deg, 60.0, 120.0, "deg")
+        let (klo, khi) = LOW_CHAIR_KNEE_RANGE_DEG;
+        InputError::check_range("low_chair_knee_deg", self.low_chair_knee_deg, klo, khi, "deg")
     }
 
     /// The scenario of `activity`: the sit-to-stand and the low chair keep the scenario's
@@ -507,11 +518,11 @@ impl ActivitySolver {
         let (sc, st) = (self.task.scenario_for(self.activity, scenario), self.task.settings_for(self.activity, settings));
         let sol = self.sts.solve(&sc, &st)?;
         let normal = Scenario { stiffness_factor: 1.0, fused_levels: Vec::new(), name: "normal".into(), ..sc.clone() };
-        if sol.result.status == "converged" || (sc.stiffness_factor == 1.0 && sc.fused_levels.is_empty()) {
+        if sol.result.status.is_converged() || (sc.stiffness_factor == 1.0 && sc.fused_levels.is_empty()) {
             return Ok(self.wrap(sol));
         }
         let anchor = self.sts.solve(&normal, &st)?;
-        if anchor.result.status != "converged" {
+        if !anchor.result.status.is_converged() {
             return Ok(self.wrap(sol));
         }
         let mut warm = self.sts.solve_warm(&sc, &st, &anchor)?;
@@ -519,7 +530,7 @@ impl ActivitySolver {
         attempts.extend(anchor.attempts.iter().map(|a| crate::sts::SolveAttempt { kind: "normal-spine anchor", ..a.clone() }));
         attempts.extend(warm.attempts.iter().map(|a| crate::sts::SolveAttempt { kind: "spine continuation", ..a.clone() }));
         let spent = sol.result.iterations + anchor.result.iterations + warm.result.iterations;
-        if warm.result.status != "converged" {
+        if !warm.result.status.is_converged() {
             let mut sol = sol;
             sol.result.iterations = spent;
             sol.attempts = attempts;
@@ -551,6 +562,12 @@ impl ActivitySolver {
         // the sit-to-stand's seat-off field, clamped to the motion (100: never leaves the seat;
         // 0: never on it)
         sol.result.seat_off_percent = pct(f.seat_off_time_s.min(tf));
+        // ΔSS and ΔLL are standing − sitting: the sit-to-stand's end − start, the stand-to-sit's
+        // start − end
+        if self.activity == Activity::StandToSit {
+            sol.result.delta_ss_deg = -sol.result.delta_ss_deg;
+            sol.result.delta_ll_deg = -sol.result.delta_ll_deg;
+        }
         let seat_contact_percent = (f.seat_on_time_s < tf && f.seat_off_time_s > 0.0).then(|| [pct(f.seat_on_time_s), pct(f.seat_off_time_s.min(tf))]);
         let (mut reach_window_percent, mut hand_target_m, mut reach_margin_m, mut reach_shortfall_m) = (None, None, None, None);
         if let Some(r) = &f.reach {

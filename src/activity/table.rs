@@ -54,7 +54,7 @@ pub fn motions(solutions: &[ActivitySolution]) -> Result<Vec<ActivityMotion>, In
             Ok(ActivityMotion {
                 activity: s.result.activity,
                 motion: s.result.result.hip_motion()?,
-                status: s.result.result.status.as_str().to_string(),
+                status: s.result.result.status,
                 peak_hip_flexion_deg: s.result.result.peak_hip_flexion_deg,
             })
         })
@@ -109,7 +109,7 @@ pub fn activity_table(
             binding_activity: u.binding.activity,
             binding_percent: u.binding.percent_of_motion,
             binding_side: u.binding.side.name().into(),
-            all_converged: sols.iter().all(|s| s.result.result.status == "converged"),
+            all_converged: sols.iter().all(|s| s.result.result.status.is_converged()),
             per_activity: u.per_activity,
         });
     }

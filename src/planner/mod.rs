@@ -15,6 +15,7 @@ pub mod analysis;
 pub mod export;
 pub mod request;
 pub mod schema;
+pub mod schema_activity;
 pub mod session;
 
 pub use analysis::{analyse_cup, MAP_ANTEVERSION_RANGE_DEG, MAP_INCLINATION_RANGE_DEG, MAP_STEP_DEG, STEM_SENSITIVITY_STEP_DEG};
@@ -24,4 +25,5 @@ pub use request::{
     CupRequest, ImplantInput, MotionInput, PatientInput, PlanRequest, SpineInput, CLINICAL_ANTEVERSION_DEG,
     CLINICAL_INCLINATION_DEG, DEFAULT_INCLINATION_RANGE_DEG, LEGACY_SITTING_KNEE_DEG,
 };
+pub use schema_activity::ActivityInput;
 pub use session::{FramesView, PlanView, PlannerSession, SimulationView, FIGURE_POINTS, WARM_START_ITERATION_CAP};

@@ -170,6 +170,9 @@ pub struct PlanRequest {
     /// today's plan, and the request serialises as before.
     #[serde(default, skip_serializing_if = "crate::radiograph::Radiographs::is_blank")]
     pub radiographs: crate::radiograph::Radiographs,
+    /// The activities' inputs (docs/activities.md); absent: their defaults, sit-to-stand alone.
+    #[serde(default)]
+    pub activities: super::schema_activity::ActivityInput,
 }
 
 impl Default for PlanRequest {
@@ -182,6 +185,7 @@ impl Default for PlanRequest {
             motion: MotionInput { duration_s: s.duration_s, segments: s.segments as f64, sitting_knee_deg: StsSettings::default().sitting_knee_deg },
             cup: CupRequest::default(),
             radiographs: Default::default(),
+            activities: Default::default(),
         }
     }
 }

@@ -150,6 +150,8 @@ pub struct InputSchema {
     pub legacy_sitting_knee_deg: f64,
     /// ΔSS below which a spine counts as stiff (Fig. 14), °.
     pub stiff_delta_ss_deg: f64,
+    /// The chosen set of activities (`activities.chosen`, `--activities`), docs/activities.md.
+    pub activities: super::schema_activity::ActivityChoices,
 }
 
 fn closed((min, max): (f64, f64)) -> Range {
@@ -193,7 +195,7 @@ impl InputSchema {
             label,
             help: String::new(),
         };
-        let fields = vec![
+        let mut fields = vec![
             f("height_cm", "patient", "patient", "height-cm", "cm", closed(HEIGHT_RANGE_CM), d.patient.height_cm, 1.0, "Height (cm)"),
             f("mass_kg", "patient", "patient", "mass-kg", "kg", closed(MASS_RANGE_KG), d.patient.mass_kg, 0.01, "Body mass (kg)"),
             Field {
@@ -241,6 +243,7 @@ impl InputSchema {
                 ..f("segments", "motion", "advanced", "grid", "", closed((SEGMENTS_RANGE.0 as f64, SEGMENTS_RANGE.1 as f64)), d.motion.segments, 1.0, "Grid segments")
             },
         ];
+        fields.extend(super::schema_activity::activity_fields());
         let presets = SCENARIO_NAMES
             .iter()
             .map(|n| {
@@ -269,6 +272,7 @@ impl InputSchema {
             },
             legacy_sitting_knee_deg: LEGACY_SITTING_KNEE_DEG,
             stiff_delta_ss_deg: STIFF_DELTA_SACRAL_SLOPE_DEG,
+            activities: super::schema_activity::activity_choices(),
         }
     }
 

@@ -73,6 +73,11 @@ fn motion_series(r: &StsResult) -> MotionSeries {
 }
 
 fn frames(r: &StsResult, ankle_height_m: f64) -> FramesView {
+    frames_seated(r, ankle_height_m, Some(0))
+}
+
+/// The stick figure of `r` with the chair under the frame `seated` (none: no chair).
+pub(crate) fn frames_seated(r: &StsResult, ankle_height_m: f64, seated: Option<usize>) -> FramesView {
     use crate::plot::{BodyPoint, Bone, ChairOutline, StickFigurePlot};
     let bones = FIGURE_POINTS
         .windows(2)
@@ -83,13 +88,13 @@ fn frames(r: &StsResult, ankle_height_m: f64) -> FramesView {
         .iter()
         .map(|fig| fig.iter().zip(FIGURE_POINTS).map(|(p, name)| BodyPoint { name: name.into(), x_m: p[0], y_m: p[1] }).collect())
         .collect();
-    let (hip0, knee0) = r.joint_positions_m.first().map(|f| (f[2], f[1])).unwrap_or(([0.0, 0.5], [0.3, 0.5]));
+    let (hip0, knee0) = r.joint_positions_m.get(seated.unwrap_or(0)).map(|f| (f[2], f[1])).unwrap_or(([0.0, 0.5], [0.3, 0.5]));
     let template = StickFigurePlot {
         title: String::new(),
         points: Vec::new(),
         bones,
         ground_y_m: -ankle_height_m,
-        chair: Some(ChairOutline { seat_height_m: hip0[1] - 0.02, seat_front_x_m: knee0[0] - 0.1, seat_back_x_m: hip0[0] - 0.3 }),
+        chair: seated.map(|_| ChairOutline { seat_height_m: hip0[1] - 0.02, seat_front_x_m: knee0[0] - 0.1, seat_back_x_m: hip0[0] - 0.3 }),
         critical: false,
     };
     FramesView { template, points }

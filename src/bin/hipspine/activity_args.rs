@@ -1,31 +1,34 @@
 //! The activity options: `--activity NAME` (simulate, convergence), `--activities LIST`
-//! (optimize-cup, table10) and the task settings.
+//! (optimize-cup, table10) and the task settings, all read from the input schema
+//! (src/planner/schema_activity.rs: flags, ranges, defaults, help).
 
 use crate::args::Args;
 use hipspine::activity::{Activity, TaskSettings};
+use hipspine::planner::schema::{cli_help, InputSchema};
+use hipspine::planner::ActivityInput;
 
-pub const HELP: &str = "                     Activity options (simulate, convergence: --activity; optimize-cup, table10: --activities):
-                       --activity NAME    sit-to-stand (default), stand-to-sit, seated-reach, pick-up, low-chair
-                       --activities LIST  comma-separated names, e.g. sit-to-stand,seated-reach,pick-up
-                       --low-chair-knee D knee flexion on the low chair, 60 … 120° (default 110)
-                       --task-duration-s T  duration of stand-to-sit (default 1.6), seated-reach and
-                                          pick-up (default 3 each), 0.8 … 4.0 s; sit-to-stand and
-                                          low-chair take --duration-s
-";
+/// The activity lines of `hipspine --help`, from the schema.
+pub fn help(schema: &InputSchema) -> String {
+    let c = &schema.activities;
+    let names: Vec<&str> = c.choices.iter().map(|a| a.name).collect();
+    let default: Vec<&str> = c.choices.iter().filter(|a| a.default_on).map(|a| a.name).collect();
+    let mut s = String::from("                     Activity options (simulate, convergence: --activity; optimize-cup, table10: --activities):\n");
+    s += &format!("                       --activity NAME  one of {} (default {})\n", names.join(", "), default.join(","));
+    s += &format!("                       --{} LIST  comma-separated names, e.g. sit-to-stand,seated-reach,pick-up\n", c.flag);
+    s += &cli_help(schema, &["stand_to_sit_duration_s", "reach_duration_s", "low_chair_knee_deg"], 23);
+    s
+}
 
-/// The task settings with the command line's overrides.
-pub fn task_from_args(args: &Args) -> Result<TaskSettings, String> {
-    let d = TaskSettings::default();
-    let knee = args.number("low-chair-knee", d.low_chair_knee_deg, 60.0, 120.0, "°")?;
-    let mut t = TaskSettings { low_chair_knee_deg: knee, ..d };
-    if args.string("task-duration-s").is_some() {
-        let v = args.number("task-duration-s", 0.0, 0.8, 4.0, "s")?;
-        t.stand_to_sit_duration_s = v;
-        t.seated_reach_duration_s = v;
-        t.pick_up_duration_s = v;
-    }
-    t.validate().map_err(|e| e.to_string())?;
-    Ok(t)
+/// The task settings with the command line's overrides (flags and ranges from the schema).
+pub fn task_from_args(args: &Args, schema: &InputSchema) -> Result<TaskSettings, String> {
+    let d = ActivityInput::default();
+    let input = ActivityInput {
+        stand_to_sit_duration_s: args.field(schema, "stand_to_sit_duration_s", d.stand_to_sit_duration_s)?,
+        reach_duration_s: args.field(schema, "reach_duration_s", d.reach_duration_s)?,
+        low_chair_knee_deg: args.field(schema, "low_chair_knee_deg", d.low_chair_knee_deg)?,
+        chosen: d.chosen,
+    };
+    input.task().map_err(|e| e.to_string())
 }
 
 /// `--activity NAME` (default sit-to-stand).
@@ -36,10 +39,11 @@ pub fn activity_from_args(args: &Args) -> Result<Activity, String> {
     }
 }
 
-/// `--activities LIST`, or `None` when not given.
-pub fn activities_from_args(args: &Args) -> Result<Option<Vec<Activity>>, String> {
-    match args.string("activities") {
+/// `--activities LIST` (the schema's flag for the chosen set), or `None` when not given.
+pub fn activities_from_args(args: &Args, schema: &InputSchema) -> Result<Option<Vec<Activity>>, String> {
+    let flag = schema.activities.flag;
+    match args.string(flag) {
         None => Ok(None),
-        Some(s) => Activity::parse_list("activities", &s).map(Some).map_err(|e| format!("`--activities`: {}", e.message)),
+        Some(s) => Activity::parse_list(flag, &s).map(Some).map_err(|e| format!("`--{flag}`: {}", e.message)),
     }
 }

@@ -15,7 +15,7 @@ use crate::radiograph_args::{fit_from_args, fit_json, fit_line};
 use hipspine::activity::cup::{optimise_cup_for_activities, ActivityInstant};
 use hipspine::activity::table::{activity_table, motions as activity_motions, solve_all};
 use hipspine::activity::{delta_ss_deg, Activity};
-use hipspine::implant::Implant;
+use hipspine::implant::{CupRecommendation, Implant};
 use hipspine::model::Model;
 use hipspine::radiograph::{hip_spine_group, model_parameters, RadiographFit, SpinopelvicParameters};
 use hipspine::sts::{Scenario, SitToStand, StsResult, StsSettings};
@@ -148,7 +148,7 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     let as_json = args.flag("json");
     let implant = implant_from_args(&args, &schema)?;
     let placement = placement_from_args(&args)?;
-    if let Some(list) = activities_from_args(&args)? {
+    if let Some(list) = activities_from_args(&args, &schema)? {
         if placement.is_some() {
             return Err("`--technique` (placement error) is not yet combined with `--activities`: give one of them".into());
         }
@@ -172,22 +172,11 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
         let mut v = serde_json::json!({
             "scenario": r.scenario.name, "scenario_inputs": r.scenario, "status": r.status,
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
-            "inclination_range_deg": [lo, hi],
-            "recommended_inclination_deg": rec.cup.inclination_deg(),
-            "recommended_anteversion_deg": rec.cup.anteversion_deg(),
-            "min_aid_deg": rec.min_aid_rad.to_degrees(),
-            "critical_percent": round9(rec.critical.percent_of_motion),
-            "critical_side": rec.critical.side.name(),
-            "anteversion_at_bound": rec.anteversion_at_bound,
-            "two_angle_inclination_deg": two.cup.inclination_deg(),
-            "two_angle_anteversion_deg": two.cup.anteversion_deg(),
-            "two_angle_min_aid_deg": two.min_aid_rad.to_degrees(),
-            "two_angle_inclination_at_bound": two.inclination_at_bound,
-            "two_angle_anteversion_at_bound": two.anteversion_at_bound,
             "category": category.label_with_sacrum(),
             "delta_ss_deg": r.delta_ss_deg, "peak_hip_flexion_deg": r.peak_hip_flexion_deg,
         });
         let o = v.as_object_mut().expect("an object");
+        o.extend(recommendation_json(&rec, &two, (lo, hi), rec.critical.percent_of_motion, rec.critical.side.name()));
         o.insert("functional_sitting_anteversion_deg".into(), serde_json::json!(seated.anteversion_deg()));
         o.insert("functional_sitting_inclination_deg".into(), serde_json::json!(seated.inclination_deg()));
         o.insert("reference_tilt_deg".into(), serde_json::json!(reference_tilt));
@@ -221,30 +210,8 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     }
     println!("{}", inputs_line(&implant, knee));
     println!("Motion: {}", motion_line(&r.scenario));
-    println!(
-        "Recommended cup (Eq. 11, inclination {lo}–{hi}°): inclination {:.1}°, anteversion {:.1}°",
-        rec.cup.inclination_deg(),
-        rec.cup.anteversion_deg()
-    );
-    println!(
-        "  minimum AID {:.2}° at {:.0} % of the motion ({} side){}",
-        rec.min_aid_rad.to_degrees(),
-        rec.critical.percent_of_motion,
-        rec.critical.side.name(),
-        if rec.anteversion_at_bound { "; the anteversion sits on its search bound" } else { "" }
-    );
-    let two_bounds = match (two.inclination_at_bound, two.anteversion_at_bound) {
-        (true, true) => "; both angles sit on their search bounds",
-        (true, false) => "; the inclination sits on its search bound",
-        (false, true) => "; the anteversion sits on its search bound",
-        (false, false) => "",
-    };
-    println!(
-        "Two-angle optimum (inclination 30–50°): {:.1}° / {:.1}°, minimum AID {:.2}°{two_bounds}",
-        two.cup.inclination_deg(),
-        two.cup.anteversion_deg(),
-        two.min_aid_rad.to_degrees()
-    );
+    let at = format!(" at {:.0} % of the motion ({} side)", rec.critical.percent_of_motion, rec.critical.side.name());
+    print_recommendation("Recommended cup (Eq. 11", (lo, hi), &rec, &at, &[], &two);
     println!("Motion: peak hip flexion {:.1}°, ΔSS {:.1}°, ΔLL {:.1}°", r.peak_hip_flexion_deg, r.delta_ss_deg, r.delta_ll_deg);
     println!(
         "Functional orientation seated (pelvis {:+.1}° against standing): inclination {:.1}°, anteversion {:.1}°",
@@ -271,7 +238,7 @@ fn optimize_cup_for_activities(
     (lo, hi): (f64, f64),
     as_json: bool,
 ) -> Result<(), String> {
-    let task = task_from_args(args)?;
+    let task = task_from_args(args, schema)?;
     let (scenario, settings, _fit) = crate::simulate::fitted_from_args(args, schema)?;
     args.finish()?;
     let jobs: Vec<(Activity, Scenario)> = list.iter().map(|a| (*a, scenario.clone())).collect();
@@ -279,8 +246,8 @@ fn optimize_cup_for_activities(
     let mut sols = Vec::with_capacity(solved.len());
     for s in solved {
         let s = s.map_err(|e| e.to_string())?;
-        if s.result.result.status != "converged" {
-            crate::not_converged(&format!("the {} solve", s.result.activity.name()), &s.result.result.status);
+        if !s.result.result.status.is_converged() {
+            crate::not_converged(&format!("the {} solve", s.result.activity.name()), s.result.result.status);
         }
         sols.push(s);
     }
@@ -291,7 +258,7 @@ fn optimize_cup_for_activities(
     let delta_ss = delta_ss_deg(&scenario, &settings).map_err(err)?;
     let category = classify_patient(&scenario.spine(), delta_ss.to_radians()).map_err(err)?;
     let rec = &u.recommendation;
-    let status = sols.iter().map(|s| s.result.result.status.as_str()).find(|s| *s != "converged").unwrap_or("converged");
+    let status = sols.iter().map(|s| s.result.result.status).find(|s| !s.is_converged()).unwrap_or(hipspine::sts::SolveStatus::Converged);
     let peak = sols.iter().map(|s| s.result.result.peak_hip_flexion_deg).fold(f64::NEG_INFINITY, f64::max);
     let names: Vec<&str> = list.iter().map(|a| a.name()).collect();
     let instant_json = |i: &Option<ActivityInstant>| {
@@ -310,52 +277,33 @@ fn optimize_cup_for_activities(
                     "min_aid_on_union_deg": p.min_aid_on_union_deg, "peak_hip_flexion_deg": p.peak_hip_flexion_deg, "status": p.status})
             })
             .collect();
-        return json(&serde_json::json!({
+        let mut v = serde_json::json!({
             "activities": names, "scenario": scenario.name, "scenario_inputs": scenario, "status": status,
             "sitting_knee_deg": settings.sitting_knee_deg, "task": task, "implant": implant_json(implant),
-            "inclination_range_deg": [lo, hi],
-            "recommended_inclination_deg": rec.cup.inclination_deg(),
-            "recommended_anteversion_deg": rec.cup.anteversion_deg(),
-            "min_aid_deg": rec.min_aid_rad.to_degrees(),
-            "critical_percent": round9(u.binding.percent_of_motion),
-            "critical_side": u.binding.side.name(),
-            "anteversion_at_bound": rec.anteversion_at_bound,
             "binding_activity": u.binding.activity,
             "binding": instant_json(&Some(u.binding.clone())),
             "binding_anterior": instant_json(&u.anterior),
             "binding_posterior": instant_json(&u.posterior),
-            "two_angle_inclination_deg": two.recommendation.cup.inclination_deg(),
-            "two_angle_anteversion_deg": two.recommendation.cup.anteversion_deg(),
-            "two_angle_min_aid_deg": two.recommendation.min_aid_rad.to_degrees(),
-            "two_angle_inclination_at_bound": two.recommendation.inclination_at_bound,
-            "two_angle_anteversion_at_bound": two.recommendation.anteversion_at_bound,
             "category": category.label_with_sacrum(),
             "delta_ss_deg": delta_ss, "peak_hip_flexion_deg": peak,
             "per_activity": per,
-        }));
+        });
+        let o = v.as_object_mut().expect("an object");
+        o.extend(recommendation_json(rec, &two.recommendation, (lo, hi), u.binding.percent_of_motion, u.binding.side.name()));
+        return json(&v);
     }
     println!("Activities {} for scenario {} ({status}), patient category {}", names.join(", "), scenario.name, category.label_with_sacrum());
     println!("{}", inputs_line(implant, settings.sitting_knee_deg));
     println!("Motion: {}", motion_line(&scenario));
-    println!(
-        "Recommended cup for all of them (Eq. 11 over the union, inclination {lo}–{hi}°): inclination {:.1}°, anteversion {:.1}°",
-        rec.cup.inclination_deg(),
-        rec.cup.anteversion_deg()
-    );
-    println!(
-        "  minimum AID {:.2}°, binding: {} at {:.0} % of its motion ({} side){}",
-        rec.min_aid_rad.to_degrees(),
-        u.binding.activity.name(),
-        u.binding.percent_of_motion,
-        u.binding.side.name(),
-        if rec.anteversion_at_bound { "; the anteversion sits on its search bound" } else { "" }
-    );
-    for (side, i) in [("anterior", &u.anterior), ("posterior", &u.posterior)] {
-        match i {
-            Some(i) => println!("  {side} rim: {:.2}° in {} at {:.0} % (hip flexion {:.1}°)", i.aid_deg, i.activity.name(), i.percent_of_motion, i.hip_flexion_deg),
-            None => println!("  {side} rim: not approached"),
-        }
-    }
+    let at = format!(", binding: {} at {:.0} % of its motion ({} side)", u.binding.activity.name(), u.binding.percent_of_motion, u.binding.side.name());
+    let rims: Vec<String> = [("anterior", &u.anterior), ("posterior", &u.posterior)]
+        .iter()
+        .map(|(side, i)| match i {
+            Some(i) => format!("  {side} rim: {:.2}° in {} at {:.0} % (hip flexion {:.1}°)", i.aid_deg, i.activity.name(), i.percent_of_motion, i.hip_flexion_deg),
+            None => format!("  {side} rim: not approached"),
+        })
+        .collect();
+    print_recommendation("Recommended cup for all of them (Eq. 11 over the union", (lo, hi), rec, &at, &rims, &two.recommendation);
     println!("Each activity alone:");
     println!("  {:<14} {:>8} {:>8} {:>12} {:>10}  status", "activity", "ant °", "AID °", "on union °", "peak hip °");
     for p in &u.per_activity {
@@ -371,6 +319,62 @@ fn optimize_cup_for_activities(
     }
     println!("(on union: that activity's own optimum evaluated over all the chosen activities)");
     Ok(())
+}
+
+/// The recommendation's JSON fields, the same for one motion and for a union of activities
+/// (`critical`: where the minimum binds, % of that motion and rim side).
+fn recommendation_json(
+    rec: &CupRecommendation,
+    two: &CupRecommendation,
+    (lo, hi): (f64, f64),
+    critical_percent: f64,
+    critical_side: &str,
+) -> serde_json::Map<String, serde_json::Value> {
+    let v = serde_json::json!({
+        "inclination_range_deg": [lo, hi],
+        "recommended_inclination_deg": rec.cup.inclination_deg(),
+        "recommended_anteversion_deg": rec.cup.anteversion_deg(),
+        "min_aid_deg": rec.min_aid_rad.to_degrees(),
+        "critical_percent": round9(critical_percent),
+        "critical_side": critical_side,
+        "anteversion_at_bound": rec.anteversion_at_bound,
+        "two_angle_inclination_deg": two.cup.inclination_deg(),
+        "two_angle_anteversion_deg": two.cup.anteversion_deg(),
+        "two_angle_min_aid_deg": two.min_aid_rad.to_degrees(),
+        "two_angle_inclination_at_bound": two.inclination_at_bound,
+        "two_angle_anteversion_at_bound": two.anteversion_at_bound,
+    });
+    match v {
+        serde_json::Value::Object(m) => m,
+        _ => unreachable!("an object"),
+    }
+}
+
+/// The one printer of a recommendation, for one motion and for a union of activities:
+/// `title` opens the first line ("Recommended cup (Eq. 11"), `at` says where the minimum binds,
+/// `extra` lines follow it (the union's rim sides), then the two-angle optimum.
+fn print_recommendation(title: &str, (lo, hi): (f64, f64), rec: &CupRecommendation, at: &str, extra: &[String], two: &CupRecommendation) {
+    println!("{title}, inclination {lo}–{hi}°): inclination {:.1}°, anteversion {:.1}°", rec.cup.inclination_deg(), rec.cup.anteversion_deg());
+    println!(
+        "  minimum AID {:.2}°{at}{}",
+        rec.min_aid_rad.to_degrees(),
+        if rec.anteversion_at_bound { "; the anteversion sits on its search bound" } else { "" }
+    );
+    for line in extra {
+        println!("{line}");
+    }
+    let two_bounds = match (two.inclination_at_bound, two.anteversion_at_bound) {
+        (true, true) => "; both angles sit on their search bounds",
+        (true, false) => "; the inclination sits on its search bound",
+        (false, true) => "; the anteversion sits on its search bound",
+        (false, false) => "",
+    };
+    println!(
+        "Two-angle optimum (inclination 30–50°): {:.1}° / {:.1}°, minimum AID {:.2}°{two_bounds}",
+        two.cup.inclination_deg(),
+        two.cup.anteversion_deg(),
+        two.min_aid_rad.to_degrees()
+    );
 }
 
 /// The placement-error part of `optimize-cup`'s text output.
@@ -485,8 +489,8 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
     let as_json = args.flag("json");
     let implant = implant_from_args(&args, &schema)?;
     let settings = settings_from_args(&args, &schema)?;
-    let activities = activities_from_args(&args)?;
-    let task = task_from_args(&args)?;
+    let activities = activities_from_args(&args, &schema)?;
+    let task = task_from_args(&args, &schema)?;
     args.finish()?;
     let t = hipspine::table10::reproduce(&settings, &implant, grid).map_err(|e| e.to_string())?;
     let extra = match &activities {
@@ -494,8 +498,8 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
         None => None,
     };
     for r in extra.iter().flatten() {
-        for p in r.per_activity.iter().filter(|p| p.status != "converged") {
-            crate::not_converged(&format!("the {} solve of `{}`", p.activity.name(), r.scenario), &p.status);
+        for p in r.per_activity.iter().filter(|p| !p.status.is_converged()) {
+            crate::not_converged(&format!("the {} solve of `{}`", p.activity.name(), r.scenario), p.status);
         }
     }
     let mut unconverged: Vec<&str> = Vec::new();
@@ -578,7 +582,7 @@ fn print_activity_columns(rows: &[hipspine::activity::table::ActivityRow]) {
             format!("{} {:.0} % {}", r.binding_activity.name(), r.binding_percent, r.binding_side)
         );
         for p in &r.per_activity {
-            let mark = if p.status == "converged" { "" } else { "*" };
+            let mark = if p.status.is_converged() { "" } else { "*" };
             print!(" {:>16}", format!("{:.1} / {:.1}{mark}", p.peak_hip_flexion_deg, p.recommended_anteversion_deg));
         }
         println!();

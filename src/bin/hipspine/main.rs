@@ -105,7 +105,7 @@ fn help() -> String {
     let schema = InputSchema::current();
     let s = &schema.searched;
     HELP.replace("SCENARIO_OPTIONS\n", &scenario_args::help(&schema))
-        .replace("ACTIVITY_OPTIONS\n", activity_args::HELP)
+        .replace("ACTIVITY_OPTIONS\n", &activity_args::help(&schema))
         .replace("IMPLANT_OPTIONS\n", &format!("{}{}", implant_args::help(&schema), placement_args::HELP))
         .replace("RADIOGRAPH_OPTIONS\n", radiograph_args::HELP)
         .replace("FSU_OPTIONS\n", &cli_help(&schema, &["stiffness_factor"], 23))

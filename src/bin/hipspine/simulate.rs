@@ -5,7 +5,8 @@ use crate::activity_args::{activity_from_args, task_from_args};
 use crate::args::Args;
 use crate::scenario_args::{scenario_from_args, settings_from_args};
 use hipspine::planner::schema::InputSchema;
-use hipspine::activity::{Activity, ActivitySolver};
+use hipspine::activity::view::describe;
+use hipspine::activity::{ActivityResult, ActivitySolver};
 use hipspine::model::JOINT_NAMES;
 use hipspine::sts::compare::{compare, parse_measured_csv};
 use hipspine::radiograph::RadiographFit;
@@ -16,7 +17,7 @@ use std::time::Instant;
 pub fn run_simulate(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json", "csv"])?;
     let activity = activity_from_args(&args)?;
-    let task = task_from_args(&args)?;
+    let task = task_from_args(&args, &InputSchema::current())?;
     let (scenario, settings, fit) = fitted_from_args(&args, &InputSchema::current())?;
     let (json, csv) = (args.flag("json"), args.flag("csv"));
     args.finish()?;
@@ -50,7 +51,7 @@ pub fn run_simulate(raw: &[String]) -> Result<(), String> {
     } else if csv {
         print!("{}", to_csv(&a.result));
     } else {
-        print!("{}", summary(activity, &a.result));
+        print!("{}", summary(&a));
         if let (Some(w), Some(m)) = (a.reach_window_percent, a.reach_margin_m) {
             println!("hands within reach of the target over {:.0}–{:.0} % (largest shoulder distance − arm length {:+.3} m)", w[0], w[1], m);
         }
@@ -68,10 +69,12 @@ pub fn fitted_from_args(args: &Args, schema: &InputSchema) -> Result<(Scenario, 
     })
 }
 
-fn summary(activity: Activity, r: &StsResult) -> String {
+fn summary(a: &ActivityResult) -> String {
+    let r = &a.result;
     let mut s = String::new();
-    s += &format!("{}: ", activity.name());
-    s += &crate::scenario_args::motion_line(&r.scenario);
+    s += &format!("{}: ", a.activity.name());
+    // the scenario's line names the motion itself: here the activity's name above does
+    s += crate::scenario_args::motion_line(&r.scenario).trim_start_matches("sit-to-stand ");
     s += "\n";
     s += &format!(
         "status {} (NLP tolerance {}) after {} iterations in {:.0} ms; objective {:.4} (torques {:.4}, jerk {:.4})\n",
@@ -86,10 +89,13 @@ fn summary(activity: Activity, r: &StsResult) -> String {
         r.lumbar_lordosis_deg[0],
         r.lumbar_lordosis_deg[n - 1]
     );
-    s += &format!(
-        "ΔSS {:.1}°, ΔLL {:.1}° (standing − sitting); peak hip flexion {:.1}°; seat-off at {:.0} %\n",
-        r.delta_ss_deg, r.delta_ll_deg, r.peak_hip_flexion_deg, r.seat_off_percent
-    );
+    // the activity's own wording: a rise names its seat-off, a lowering its seat contact, a
+    // reach where the hands went (hipspine::activity::view::describe)
+    if a.activity.changes_posture() {
+        s += &format!("ΔSS {:.1}°, ΔLL {:.1}° (standing − sitting); {}\n", r.delta_ss_deg, r.delta_ll_deg, describe(a));
+    } else {
+        s += &format!("{}\n", describe(a));
+    }
     if !r.fused_angles_deg.is_empty() {
         let a: Vec<String> = r.fused_angles_deg.iter().map(|v| format!("{v:.1}°")).collect();
         s += &format!("fused angles (caudal to cranial): {}\n", a.join(", "));
@@ -154,7 +160,7 @@ pub fn run_convergence(raw: &[String]) -> Result<(), String> {
         return Err("`--grid` is not an option of convergence: it solves on 10, 15, 20, 25, 30, 40, 50 and 60 segments".into());
     }
     let activity = activity_from_args(&args)?;
-    let task = task_from_args(&args)?;
+    let task = task_from_args(&args, &InputSchema::current())?;
     let (scenario, settings, _fit) = fitted_from_args(&args, &InputSchema::current())?;
     let json = args.flag("json");
     args.finish()?;
