@@ -32,6 +32,32 @@ try {
     for (let i = 0; i < 10; i++) wasm_bindgen.draw_aid_map(c, v.plots.map);
     return (performance.now() - t) / 10;
   });
+  // all five activities chosen (www/activities.js, one worker each): slider release -> every
+  // activity re-solved (warm) and the union's card and plots redrawn
+  const ALL = ['sit-to-stand', 'stand-to-sit', 'seated-reach', 'pick-up', 'low-chair'];
+  const unionDone = (n) => s.page.waitForFunction((k) => {
+    const a = window.hipspinePage.activities;
+    return a && a.union && a.waiting.length === 0 && !a.busy && a.unions > k;
+  }, n, { timeout: 600000 });
+  await s.page.$$eval('input[name=activity]', (els) => { for (const el of els) { el.checked = true; el.dispatchEvent(new Event('change', { bubbles: true })); } });
+  const tAll = await s.page.evaluate(() => performance.now());
+  await unionDone(0);
+  const allFirstMs = (await s.page.evaluate(() => performance.now())) - tAll;
+  const coldByActivity = await s.page.evaluate(() => Object.fromEntries(Object.entries(window.hipspinePage.activities.views).map(([k, v]) => [k, v.ms])));
+  const allMoves = [];
+  for (let i = 0; i < 10; i++) {
+    const k = (1.5 + 0.05 * i).toFixed(2);
+    const before = await s.page.evaluate(() => window.hipspinePage.activities.unions);
+    const t = await s.page.evaluate(() => performance.now());
+    await setInput(s.page, '#stiffness_factor', k);
+    await unionDone(before);
+    allMoves.push((await s.page.evaluate(() => performance.now())) - t);
+  }
+  const warmByActivity = await s.page.evaluate(() => {
+    const out = {};
+    for (const t of window.hipspinePage.activities.timings) if (t.warm) (out[t.activity] = out[t.activity] || []).push(t.ms);
+    return out;
+  });
   const wasmBench = await s.page.evaluate(() => wasm_bindgen.run_benchmarks());
   await s.close();
 
@@ -45,6 +71,12 @@ try {
   console.log(`  slider move -> redrawn plots   median ${median(moves).toFixed(0)} ms over 20 moves (min ${Math.min(...moves).toFixed(0)}, max ${Math.max(...moves).toFixed(0)})  [< 300 ms]`);
  console.log(`  (of the 20 moves, ${unconverged} ended without convergence and kept the last good result)`);
   console.log(`  minimum-AID map redraw         ${mapMs.toFixed(1)} ms  [< 50 ms]`);
+  console.log(`  all five activities: first union ${allFirstMs.toFixed(0)} ms after choosing them (cold, one worker each)`);
+  console.log(`  all five activities: slider move -> union redrawn  median ${median(allMoves).toFixed(0)} ms over ${allMoves.length} moves (min ${Math.min(...allMoves).toFixed(0)}, max ${Math.max(...allMoves).toFixed(0)})  [<= 600 ms]`);
+  for (const [name, ms] of Object.entries(coldByActivity)) {
+    const w = warmByActivity[name] || [];
+    console.log(`    ${name.padEnd(14)} cold ${ms.toFixed(0)} ms in its worker; warm median ${w.length ? median(w).toFixed(0) : '—'} ms over ${w.length} moves`);
+  }
   console.log('\nSame benchmarks, native vs wasm (Chromium), one run, milliseconds');
   console.log('  benchmark'.padEnd(48) + 'native'.padStart(10) + 'wasm'.padStart(10) + '  ratio');
   for (const [name, w] of Object.entries(wasmBench)) {

@@ -48,9 +48,10 @@ test('every control, preset and fused level is the schema\'s, and the wasm schem
     // the neck is below the head (0 < neck < head), not the 5–20 mm the page once had
     const neck = schema.fields.find((f) => f.name === 'neck_diameter_mm');
     assert.deepEqual(neck.range, { kind: 'below_field', min: 0, field: 'head_diameter_mm' });
-    // every input of the controls panel is a schema field or a fused level: none has numbers of its own
+    // every input of the controls panel is a schema field, a fused level or an activity: none has numbers of its own
     const inputs = await s.page.$$eval('#controls input', (els) => els.map((e) => (e.type === 'checkbox' ? `${e.name}:${e.value}` : e.id)));
-    assert.deepEqual(inputs.sort(), [...schema.fields.map((f) => f.name), ...schema.fusable_levels.map((l) => `fused:${l}`)].sort());
+    const activities = schema.activities.choices.map((c) => `activity:${c.name}`);
+    assert.deepEqual(inputs.sort(), [...schema.fields.map((f) => f.name), ...schema.fusable_levels.map((l) => `fused:${l}`), ...activities].sort());
     const presets = await s.page.$$eval('.presets button', (bs) => bs.map((b) => [b.dataset.scenario, b.textContent]));
     assert.deepEqual(presets, schema.presets.map((p) => [p.name, p.label]));
   } finally { await s.close(); }

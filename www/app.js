@@ -257,6 +257,7 @@ function startWorker() {
 
 // `cold`: forget the session first (a cold solve, the same as the CLI's; "Re-solve cold").
 function requestSolve(request, cold = false) {
+  if (window.onSolveRequested) window.onSolveRequested(request, cold); // www/activities.js
   pending = request; // a newer request supersedes any not yet sent
   pendingCold = pendingCold || cold;
   pump();

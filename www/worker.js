@@ -9,6 +9,11 @@
 //   {kind: 'placement', id, request, placement, map}  the placement-error analysis of the last
 //                                           planned motion (www/placement.js); answered with
 //                                           {kind: 'placement', id, view} or {kind: 'placement-error', id, message}
+//   {kind: 'activity', id, activity, request, cold}  solve one activity of www/activities.js (one
+//                                           worker per activity, each with its own warm start);
+//                                           answered with {kind: 'activity-result', id, activity, view}
+//                                           or {kind: 'activity-error', id, activity, message}; progress as
+//                                           {kind: 'activity-progress', id, activity, iteration}
 //   {kind: 'panic', id}                     the page tests' deliberate panic; only a build with
 //                                           the `test-exports` feature has it, else an error
 // Messages it sends: {kind: 'ready'}, {kind: 'progress', id, iteration},
@@ -52,6 +57,8 @@ function handle(msg) {
       const view = planner.plan(msg.request, progress);
       postMessage({ kind: 'result', id: msg.id, view, memoryBytes: memoryBytes() });
     });
+  } else if (msg.kind === 'activity') {
+    activity(msg);
   } else if (msg.kind === 'panic') {
     run(msg, () => {
       if (typeof planner.debug_panic !== 'function') throw new Error('this build has no test exports (build it with scripts/build-wasm.sh --test-exports)');
@@ -70,6 +77,22 @@ function placement(msg) {
   }
 }
 
+// One activity's solve (www/activities.js); this worker's ActivityPlanner keeps its warm start.
+let activityPlanner = null;
+function activity(msg) {
+  try {
+    if (!activityPlanner || activityPlanner.name !== msg.activity) activityPlanner = { name: msg.activity, planner: new wasm_bindgen.ActivityPlanner(msg.activity) };
+    if (msg.cold === true) activityPlanner.planner.reset();
+    const progress = (iteration) => postMessage({ kind: 'activity-progress', id: msg.id, activity: msg.activity, iteration });
+    const view = activityPlanner.planner.plan(msg.request, progress);
+    postMessage({ kind: 'activity-result', id: msg.id, activity: msg.activity, view });
+  } catch (e) {
+    // a panic may leave this instance broken: the page replaces this worker (fatal)
+    if (e instanceof WebAssembly.RuntimeError) activityPlanner = null;
+    postMessage({ kind: 'activity-error', id: msg.id, activity: msg.activity, fatal: e instanceof WebAssembly.RuntimeError, message: String((e && e.message) || e) });
+  }
+}
+
 onmessage = async (ev) => {
   const msg = ev.data;
   const kind = msg && msg.kind;
@@ -83,10 +106,10 @@ onmessage = async (ev) => {
     if (planner) placement(msg);
     return;
   }
-  if (kind === 'plan' || kind === 'panic') {
+  if (kind === 'plan' || kind === 'panic' || kind === 'activity') {
     if (!planner) { queue.push(msg); return; }
     handle(msg);
     return;
   }
-  postMessage({ kind: 'error', id: msg && msg.id, message: `the solver accepts only init, plan, placement and panic messages, got ${JSON.stringify(kind)}` });
+  postMessage({ kind: 'error', id: msg && msg.id, message: `the solver accepts only init, plan, placement, activity and panic messages, got ${JSON.stringify(kind)}` });
 };
