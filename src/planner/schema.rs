@@ -150,6 +150,8 @@ pub struct InputSchema {
     pub legacy_sitting_knee_deg: f64,
     /// ΔSS below which a spine counts as stiff (Fig. 14), °.
     pub stiff_delta_ss_deg: f64,
+    /// The chosen set of activities (`activities.chosen`, `--activities`), docs/activities.md.
+    pub activities: super::schema_activity::ActivityChoices,
 }
 
 fn closed((min, max): (f64, f64)) -> Range {
@@ -242,6 +244,7 @@ impl InputSchema {
             },
         ];
         fields.extend(super::schema_radiograph::radiograph_fields());
+        fields.extend(super::schema_activity::activity_fields());
         let presets = SCENARIO_NAMES
             .iter()
             .map(|n| {
@@ -270,6 +273,7 @@ impl InputSchema {
             },
             legacy_sitting_knee_deg: LEGACY_SITTING_KNEE_DEG,
             stiff_delta_ss_deg: STIFF_DELTA_SACRAL_SLOPE_DEG,
+            activities: super::schema_activity::activity_choices(),
         }
     }
 
