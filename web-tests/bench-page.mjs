@@ -58,6 +58,20 @@ try {
     for (const t of window.hipspinePage.activities.timings) if (t.warm) (out[t.activity] = out[t.activity] || []).push(t.ms);
     return out;
   });
+  // the placement panel (www/placement.js): technique change -> P field + robust cup computed
+  // in the worker (round trip) and the map redrawn with the contours; 10 changes
+  const placementMs = [];
+  const placementDrawMs = [];
+  await s.page.waitForFunction(() => (window.hipspinePage.placementResponses || 0) >= 1, null, { timeout: 120000 });
+  for (let i = 0; i < 10; i++) {
+    const t = ['robotic', 'navigation', 'freehand'][i % 3];
+    const before = await s.page.evaluate(() => window.hipspinePage.placementResponses || 0);
+    await s.page.selectOption('#placement-technique', t);
+    await s.page.waitForFunction((n) => (window.hipspinePage.placementResponses || 0) > n, before, { timeout: 60000 });
+    const [ms, draw] = await s.page.evaluate(() => [window.hipspinePage.placementMs, window.hipspinePage.placementDrawMs]);
+    placementMs.push(ms);
+    placementDrawMs.push(draw);
+  }
   const wasmBench = await s.page.evaluate(() => wasm_bindgen.run_benchmarks());
   await s.close();
 
@@ -77,6 +91,7 @@ try {
     const w = warmByActivity[name] || [];
     console.log(`    ${name.padEnd(14)} cold ${ms.toFixed(0)} ms in its worker; warm median ${w.length ? median(w).toFixed(0) : '—'} ms over ${w.length} moves`);
   }
+  console.log(`  placement: P field + robust cup in the worker, round trip  median ${median(placementMs).toFixed(1)} ms over 10 technique changes (max ${Math.max(...placementMs).toFixed(1)}); map redraw with contours ${median(placementDrawMs).toFixed(1)} ms  [< 50 ms]`);
   console.log('\nSame benchmarks, native vs wasm (Chromium), one run, milliseconds');
   console.log('  benchmark'.padEnd(48) + 'native'.padStart(10) + 'wasm'.padStart(10) + '  ratio');
   for (const [name, w] of Object.entries(wasmBench)) {

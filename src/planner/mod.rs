@@ -19,6 +19,7 @@ pub mod request;
 pub mod schema;
 mod schema_radiograph;
 pub mod schema_activity;
+pub mod schema_placement;
 pub mod session;
 
 pub use analysis::{analyse_cup, MAP_ANTEVERSION_RANGE_DEG, MAP_INCLINATION_RANGE_DEG, MAP_STEP_DEG, STEM_SENSITIVITY_STEP_DEG};

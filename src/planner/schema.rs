@@ -152,6 +152,8 @@ pub struct InputSchema {
     pub stiff_delta_ss_deg: f64,
     /// The chosen set of activities (`activities.chosen`, `--activities`), docs/activities.md.
     pub activities: super::schema_activity::ActivityChoices,
+    /// The placement-error inputs (not part of a plan request; src/planner/schema_placement.rs).
+    pub placement: super::schema_placement::PlacementSchema,
 }
 
 fn closed((min, max): (f64, f64)) -> Range {
@@ -274,6 +276,7 @@ impl InputSchema {
             legacy_sitting_knee_deg: LEGACY_SITTING_KNEE_DEG,
             stiff_delta_ss_deg: STIFF_DELTA_SACRAL_SLOPE_DEG,
             activities: super::schema_activity::activity_choices(),
+            placement: super::schema_placement::placement_schema(),
         }
     }
 
