@@ -417,8 +417,8 @@ fn placement_on_the_union_of_activities_counts_any_impinging_activity() {
     use hipspine::implant::{analyse_placement, PlacementRequest};
     let implant = Implant::default();
     // a deep flexion (anterior rim) and a standing extension (posterior rim)
-    let deep = ActivityMotion { activity: Activity::PickUp, motion: motion(118.0, 0.0), status: "converged".into(), peak_hip_flexion_deg: 118.0 };
-    let sts = ActivityMotion { activity: Activity::SitToStand, motion: motion(95.0, -18.0), status: "converged".into(), peak_hip_flexion_deg: 95.0 };
+    let deep = ActivityMotion { activity: Activity::PickUp, motion: motion(118.0, 0.0), status: hipspine::sts::SolveStatus::Converged, peak_hip_flexion_deg: 118.0 };
+    let sts = ActivityMotion { activity: Activity::SitToStand, motion: motion(95.0, -18.0), status: hipspine::sts::SolveStatus::Converged, peak_hip_flexion_deg: 95.0 };
     let motions = vec![sts.clone(), deep.clone()];
     let (union, _) = union_motion(&motions).unwrap();
     let settings = OptimiserSettings::default();
