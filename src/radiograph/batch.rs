@@ -138,15 +138,9 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
         if cell.is_empty() {
             continue;
         }
-        // a number, checked against its schema field (a field related to another one, the neck
-        // to the head, is checked with the whole row by the implant's validation)
-        let num = || -> Result<f64, String> {
-            let v = cell.parse::<f64>().map_err(|_| format!("`{name}`: not a number: `{cell}`"))?;
-            if let Some(f) = schema.field(name) {
-                f.check(v, &|_| None).map_err(|e| e.to_string())?;
-            }
-            Ok(v)
-        };
+        // a number; its range is checked with the whole row (the fit, the scenario and the
+        // implant validate against the schema), so that the row keeps its id in the output
+        let num = || cell.parse::<f64>().map_err(|_| format!("`{name}`: not a number: `{cell}`"));
         match name.as_str() {
             "id" => p.id = cell.to_string(),
             "fused_levels" => {
@@ -165,7 +159,12 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
             "height_cm" => p.scenario.height_cm = num()?,
             "mass_kg" => p.scenario.mass_kg = num()?,
             "duration_s" => p.scenario.duration_s = num()?,
-            "segments" => p.scenario.segments = num()? as usize,
+            "segments" => {
+                // a whole number (the scenario holds it as one)
+                let v = num()?;
+                schema.field("segments").expect("a schema field").check(v, &|_| None).map_err(|e| e.to_string())?;
+                p.scenario.segments = v as usize;
+            }
             "sitting_knee_deg" => p.settings.sitting_knee_deg = num()?,
             "head_diameter_mm" => p.implant.head_diameter_mm = num()?,
             "neck_diameter_mm" => p.implant.neck_diameter_mm = num()?,

@@ -275,7 +275,17 @@ pub fn fit_radiographs(scenario: &Scenario, settings: &StsSettings, radiographs:
         }
         settings.sitting_knee_deg = knee;
     }
-    settings.validate()?;
+    settings.validate().map_err(|e| {
+        // a posture the fit derived out of the model's range: name the measurement it came from
+        if e.field != "sitting_pelvic_tilt_deg" {
+            return e;
+        }
+        let from = ["pt_sitting_deg", "ss_sitting_deg", "ll_sitting_deg", "pt_standing_deg", "ss_standing_deg"]
+            .into_iter()
+            .find(|f| r.get(f).is_some())
+            .unwrap_or("pt_standing_deg");
+        InputError::new(from, format!("gives the model a seated pelvic tilt out of its range ({}: {})", e.field, e.message))
+    })?;
 
     if !r.is_empty() {
         scenario.shape = Some(shape);
@@ -399,6 +409,22 @@ mod tests {
         let e = fit_radiographs(&Scenario::default(), &StsSettings::default(), &r).unwrap_err();
         assert_eq!(e.field, "pi_deg");
         assert!(e.message.contains("pt_sitting_deg"), "{e}");
+    }
+
+    #[test]
+    fn a_seated_pelvis_out_of_the_models_range_names_the_measurement() {
+        // ΔPT −3°, ΔLL 15°: the thorax reclines −18°, and the seated tilt the model is given
+        // (standing −5° + recline + the default posture's flexion) falls below 0°
+        let r = Radiographs {
+            pt_standing_deg: Some(-5.0),
+            pt_sitting_deg: Some(-8.0),
+            ll_standing_deg: Some(60.0),
+            ll_sitting_deg: Some(45.0),
+            ..Default::default()
+        };
+        let e = fit_radiographs(&Scenario::default(), &StsSettings::default(), &r).unwrap_err();
+        assert_eq!(e.field, "pt_sitting_deg", "{e}");
+        assert!(e.message.contains("sitting_pelvic_tilt_deg"), "{e}");
     }
 
     #[test]
