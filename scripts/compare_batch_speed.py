@@ -8,7 +8,9 @@ Takes the first N rows of PATIENTS.csv (e.g. from scripts/generate_patients.py),
    options (each column's flag read from `HIPSPINE schema --json`; `fused_levels` as `--fused`),
    as a user without the batch command would;
 2. runs `HIPSPINE batch --input <those rows>` (warm starts, THREADS workers, default all cores);
-and prints both wall times, the ratio, the load average before and after, and how far the two
+and prints both wall times and both CPU times (user + system of the child processes: on a machine
+shared with other work the wall time follows the others' load, the CPU time much less), the
+ratios, the load average before and after, and how far the two
 agree: for every row planned by both, the largest difference of the recommended anteversion and
 of the minimum AID (the batch's warm starts land on the same converged solution within the
 solver's tolerance, not bit for bit; tests/radiographs.rs bounds it by 0.1 deg). A row the fit
@@ -18,6 +20,7 @@ import csv
 import io
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -38,6 +41,8 @@ def main():
 
     # 1. one cold optimize-cup per patient
     single = {}
+    cpu = lambda: (lambda r: r.ru_utime + r.ru_stime)(resource.getrusage(resource.RUSAGE_CHILDREN))
+    c0 = cpu()
     t0 = time.monotonic()
     for k, rec in enumerate(csv.DictReader(io.StringIO(header + "".join(rows)))):
         args = [exe, "optimize-cup", "--json"]
@@ -56,6 +61,7 @@ def main():
         else:
             single[k + 1] = None
     t_single = time.monotonic() - t0
+    c_single = cpu() - c0
 
     # 2. the batch
     with tempfile.TemporaryDirectory() as d:
@@ -63,9 +69,11 @@ def main():
         with open(inp, "w") as f:
             f.write(header + "".join(rows))
         cmd = [exe, "batch", "--input", inp, "--output", outp] + (["--threads", threads] if threads else [])
+        c0 = cpu()
         t0 = time.monotonic()
         b = subprocess.run(cmd, capture_output=True, text=True)
         t_batch = time.monotonic() - t0
+        c_batch = cpu() - c0
         with open(outp) as f:
             batch = list(csv.DictReader(f))
     load1 = os.getloadavg()
@@ -89,7 +97,9 @@ def main():
     print(f"rows: {len(rows)} in, {len(batch)} out of the batch")
     print(f"one cold optimize-cup per patient: {t_single:.1f} s wall ({len(rows) / t_single:.3f} patients/s)")
     print(f"hipspine batch ({threads or 'all'} threads, warm starts): {t_batch:.1f} s wall ({len(rows) / t_batch:.3f} patients/s)")
-    print(f"ratio: {t_single / t_batch:.2f}x")
+    print(f"ratio of wall times: {t_single / t_batch:.2f}x")
+    print(f"CPU time: one optimize-cup per patient {c_single:.1f} s, batch {c_batch:.1f} s: {c_single / c_batch:.2f}x less CPU;"
+          f" on {os.cpu_count()} idle cores the batch's wall time would be its CPU time over the threads")
     print(f"load average (1, 5, 15 min) before {load0[0]:.1f} {load0[1]:.1f} {load0[2]:.1f}, after {load1[0]:.1f} {load1[1]:.1f} {load1[2]:.1f}")
     print(f"agreement: {both} rows converged in both, largest difference: recommended anteversion {d_ant:.4f} deg, minimum AID {d_aid:.4f} deg;"
           f" {refused_both} refused by both, {disagree} planned by one only")
