@@ -63,7 +63,11 @@ try {
 
   let native = null;
   try {
-    native = JSON.parse(execFileSync('cargo', ['run', '--quiet', '--release', '--bin', 'hipspine', '--', 'bench', '--json'], { encoding: 'utf8' }));
+    // HIPSPINE_CLI: an already built binary (e.g. the test profile's target/debug/hipspine, opt-level 2)
+    // instead of building the release one; the table then compares against that build
+    native = process.env.HIPSPINE_CLI
+      ? JSON.parse(execFileSync(process.env.HIPSPINE_CLI, ['bench', '--json'], { encoding: 'utf8' }))
+      : JSON.parse(execFileSync('cargo', ['run', '--quiet', '--release', '--bin', 'hipspine', '--', 'bench', '--json'], { encoding: 'utf8' }));
   } catch (e) { console.log('native bench failed:', e.message); }
 
   console.log('Page latency in headless Chromium (targets in brackets)');

@@ -66,7 +66,21 @@ function actBuild() {
   }
   actState.chosen = c.choices.filter((a) => a.default_on).map((a) => a.name);
   actState.built = true;
+  // this script may load after app.js sent its first request (scripts run in order, but app.js's
+  // start-up awaits the wasm module meanwhile): take the inputs as they stand
+  if (!actState.latestRequest) actSetRequest(readRequest());
   return true;
+}
+
+// The request the activities are solved for (the page's, with the chosen set); whether the motion
+// inputs changed.
+function actSetRequest(request) {
+  const req = Object.assign({}, request, { activities: Object.assign({}, request.activities, { chosen: actState.chosen }) });
+  const key = actMotionKey(req);
+  const changed = key !== actState.latestKey;
+  actState.latestRequest = req;
+  actState.latestKey = key;
+  return changed;
 }
 
 function actReadChosen() {
@@ -266,7 +280,7 @@ function actDrawSticks(cursor) {
 function actChosenChanged() {
   actState.chosen = actReadChosen();
   if (actState.latestRequest) {
-    actState.latestRequest = Object.assign({}, actState.latestRequest, { activities: Object.assign({}, actState.latestRequest.activities, { chosen: actState.chosen }) });
+    actSetRequest(actState.latestRequest);
     for (const a of actState.chosen) {
       if (a === STS) continue;
       const v = actState.views[a];
@@ -283,16 +297,13 @@ window.onSolveRequested = (request, cold) => {
   if (actPrevSolveRequested) actPrevSolveRequested(request, cold);
   if (!actBuild()) return;
   actState.chosen = actReadChosen();
-  const req = Object.assign({}, request, { activities: Object.assign({}, request.activities, { chosen: actState.chosen }) });
-  const key = actMotionKey(req);
-  const motionChanged = key !== actState.latestKey;
-  actState.latestRequest = req;
-  actState.latestKey = key;
+  const motionChanged = actSetRequest(request);
+  const key = actState.latestKey;
   for (const a of actState.chosen) {
     if (a === STS) continue;
     const v = actState.views[a];
     // a cup-only change keeps each activity's motion (the union is re-optimised with the new cup)
-    if (cold || motionChanged || !v || v.key !== key) actSend(a, req, cold);
+    if (cold || motionChanged || !v || v.key !== key) actSend(a, actState.latestRequest, cold);
   }
   actUpdate();
 };
