@@ -148,3 +148,35 @@ fn every_status_has_one_string_form_in_json_display_and_as_str() {
         assert_eq!(st.message().is_empty(), st.is_converged(), "{st}: only a converged solve goes without words");
     }
 }
+
+#[test]
+fn the_activity_inputs_are_on_the_schema_and_the_cli_reads_them_from_it() {
+    // src/planner/schema_activity.rs: the durations and the low chair as fields, the chosen set
+    // as the schema's `activities` entry; the request carries them under `activities`
+    let schema = InputSchema::current();
+    for name in ["stand_to_sit_duration_s", "reach_duration_s", "low_chair_knee_deg"] {
+        let f = schema.field(name).unwrap_or_else(|| panic!("{name} is not on the schema"));
+        assert_eq!((f.path, f.section), ("activities", "activities"));
+    }
+    let names: Vec<&str> = schema.activities.choices.iter().map(|c| c.name).collect();
+    assert_eq!(names, ["sit-to-stand", "stand-to-sit", "seated-reach", "pick-up", "low-chair"]);
+    let on: Vec<&str> = schema.activities.choices.iter().filter(|c| c.default_on).map(|c| c.name).collect();
+    assert_eq!(on, ["sit-to-stand"]);
+    assert_eq!(PlanRequest::default().activities.activities().unwrap(), vec![hipspine::activity::Activity::SitToStand]);
+    // the chosen set of a request is checked by name
+    let mut r = PlanRequest::default();
+    r.activities.chosen = vec!["pick-up".into(), "jump".into()];
+    let e = r.activities.activities().unwrap_err();
+    assert_eq!(e.field, "chosen");
+    assert!(e.message.contains("jump") && e.message.contains("seated-reach"), "{}", e.message);
+    // the CLI's help and errors come from the schema entries
+    let help = String::from_utf8(hipspine(&["--help"]).stdout).unwrap();
+    assert!(help.contains(&cli_help(&schema, &["low_chair_knee_deg"], 23)), "{help}");
+    let out = hipspine(&["simulate", "--activity", "low-chair", "--low-chair-knee", "130"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("`--low-chair-knee` must be between 60 and 120°, got 130"), "{err}");
+    let out = hipspine(&["simulate", "--activity", "pick-up", "--reach-duration-s", "9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8(out.stderr).unwrap().contains("`--reach-duration-s` must be between 0.8 and 4 s, got 9"));
+}

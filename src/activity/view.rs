@@ -201,7 +201,9 @@ pub struct UnionView {
 }
 
 fn instant_text(i: &ActivityInstant) -> String {
-    format!("{} at {:.0} % of its motion (hip flexion {:.1}°, {:.1}°)", i.activity.name(), i.percent_of_motion, i.hip_flexion_deg, i.aid_deg)
+    // no "-0.0°" for a hip a hair into extension
+    let tidy = |x: f64| if x.abs() < 0.05 { 0.0 } else { x };
+    format!("{} at {:.0} % of its motion (hip flexion {:.1}°, {:.1}°)", i.activity.name(), i.percent_of_motion, tidy(i.hip_flexion_deg), tidy(i.aid_deg))
 }
 
 /// Eq. (11) over the union of `motions` with the cup inputs of `cup`: the page's union card and
