@@ -317,3 +317,7 @@ window.onPlanRendered = (view, request) => {
   actState.sts = { view, simulation: view.simulation, frames: view.frames, key: actMotionKey(request) };
   actUpdate();
 };
+
+// Loaded after app.js had already built its controls (app.js awaits the wasm module meanwhile, so
+// either order happens): build the check-boxes now; otherwise the first request builds them.
+actBuild();
