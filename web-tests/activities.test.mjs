@@ -134,6 +134,23 @@ test('changing the spine re-solves every chosen activity, each warm-started in i
   } finally { await s.close(); }
 });
 
+test('a link carries the chosen activities; an unknown one is named, not silently dropped', async () => {
+  const s = await openPage(browser, { hash: '#activities=sit-to-stand,pick-up,jump' });
+  try {
+    const names = ['sit-to-stand', 'pick-up'];
+    await waitUnion(s.page, names);
+    const boxes = await s.page.$$eval('input[name=activity]:checked', (els) => els.map((e) => e.value));
+    assert.deepEqual(boxes, names);
+    const errs = await s.page.evaluate(() => window.hipspinePage.fragmentErrors);
+    assert.ok(errs.some((e) => /`activities`.*jump.*unknown/.test(e)), JSON.stringify(errs));
+    // choosing another writes it into the fragment; the default set writes nothing
+    await choose(s.page, ['sit-to-stand', 'pick-up', 'stand-to-sit']);
+    assert.match(await s.page.evaluate(() => location.hash), /activities=sit-to-stand%2Cstand-to-sit%2Cpick-up/);
+    await choose(s.page, ['sit-to-stand']);
+    assert.doesNotMatch(await s.page.evaluate(() => location.hash), /activities=/);
+  } finally { await s.close(); }
+});
+
 test('the single-file offline build covers the activities', async () => {
   const file = path.resolve('dist/hipspine-planner.html');
   assert.ok(fs.existsSync(file), 'run scripts/build-dist.mjs first');

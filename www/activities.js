@@ -51,6 +51,13 @@ function actBuild() {
   const box = $('activity-toggles');
   $('activity-title').textContent = c.label;
   $('activity-help').textContent = c.help;
+  // a link's chosen set (`activities=` in the fragment, written only when it is not the default)
+  const fromLink = new URLSearchParams(location.hash.slice(1)).get('activities');
+  const want = fromLink === null ? null : fromLink.split(',').filter(Boolean);
+  if (want) {
+    const unknown = want.filter((w) => !c.choices.some((a) => a.name === w));
+    if (unknown.length && page.fragmentErrors) page.fragmentErrors.push(`\`activities\`: the link's activity ${unknown.join(', ')} is unknown and ignored; the activities are ${c.choices.map((a) => a.name).join(', ')}`);
+  }
   for (const a of c.choices) {
     const label = document.createElement('label');
     label.className = 'check';
@@ -59,16 +66,19 @@ function actBuild() {
     input.type = 'checkbox';
     input.name = 'activity';
     input.value = a.name;
-    input.checked = a.default_on;
+    input.checked = want ? want.includes(a.name) : a.default_on;
     input.addEventListener('change', actChosenChanged);
     label.append(input, ' ' + a.label);
     box.append(label);
   }
-  actState.chosen = c.choices.filter((a) => a.default_on).map((a) => a.name);
+  actState.chosen = actReadChosen();
   actState.built = true;
   // this script may load after app.js sent its first request (scripts run in order, but app.js's
   // start-up awaits the wasm module meanwhile): take the inputs as they stand
-  if (!actState.latestRequest) actSetRequest(readRequest());
+  if (!actState.latestRequest) {
+    actSetRequest(readRequest());
+    for (const a of actState.chosen) if (a !== STS) actSend(a, actState.latestRequest, false);
+  }
   return true;
 }
 
@@ -277,8 +287,16 @@ function actDrawSticks(cursor) {
   }
 }
 
+// The fragment's `activities` key (app.js writeFragment asks): only when not the default set.
+window.fragmentExtras = () => {
+  if (!actState.built) return [];
+  const def = SCHEMA.activities.choices.filter((a) => a.default_on).map((a) => a.name);
+  return JSON.stringify(actState.chosen) === JSON.stringify(def) ? [] : [['activities', actState.chosen.join(',')]];
+};
+
 function actChosenChanged() {
   actState.chosen = actReadChosen();
+  if (typeof writeFragment === 'function') writeFragment();
   if (actState.latestRequest) {
     actSetRequest(actState.latestRequest);
     for (const a of actState.chosen) {
@@ -303,7 +321,9 @@ window.onSolveRequested = (request, cold) => {
     if (a === STS) continue;
     const v = actState.views[a];
     // a cup-only change keeps each activity's motion (the union is re-optimised with the new cup)
-    if (cold || motionChanged || !v || v.key !== key) actSend(a, actState.latestRequest, cold);
+    const slot = actState.workers[a];
+    const sameInFlight = slot && slot.busy && slot.inFlight && slot.inFlight.key === key;
+    if (cold || motionChanged || ((!v || v.key !== key) && !sameInFlight)) actSend(a, actState.latestRequest, cold);
   }
   actUpdate();
 };

@@ -121,6 +121,7 @@ function writeFragment() {
   const p = new URLSearchParams();
   for (const f of SCHEMA.fields) p.set(f.name, $(f.name).value);
   p.set('fused', [...document.querySelectorAll('input[name=fused]:checked')].map((c) => c.value).join(','));
+  if (window.fragmentExtras) for (const [k, v] of window.fragmentExtras()) p.set(k, v); // www/activities.js
   history.replaceState(null, '', '#' + p.toString());
 }
 
