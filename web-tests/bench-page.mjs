@@ -77,9 +77,10 @@ try {
 
   let native = null;
   try {
-    // HIPSPINE_BENCH_CLI=path: that binary's `bench --json` (say which build it is when quoting)
-    native = process.env.HIPSPINE_BENCH_CLI
-      ? JSON.parse(execFileSync(process.env.HIPSPINE_BENCH_CLI, ['bench', '--json'], { encoding: 'utf8' }))
+    // HIPSPINE_CLI: an already built binary (e.g. the test profile's target/debug/hipspine, opt-level 2)
+    // instead of building the release one; the table then compares against that build
+    native = process.env.HIPSPINE_CLI
+      ? JSON.parse(execFileSync(process.env.HIPSPINE_CLI, ['bench', '--json'], { encoding: 'utf8' }))
       : JSON.parse(execFileSync('cargo', ['run', '--quiet', '--release', '--bin', 'hipspine', '--', 'bench', '--json'], { encoding: 'utf8' }));
   } catch (e) { console.log('native bench failed:', e.message); }
 

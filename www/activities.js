@@ -51,6 +51,13 @@ function actBuild() {
   const box = $('activity-toggles');
   $('activity-title').textContent = c.label;
   $('activity-help').textContent = c.help;
+  // a link's chosen set (`activities=` in the fragment, written only when it is not the default)
+  const fromLink = new URLSearchParams(location.hash.slice(1)).get('activities');
+  const want = fromLink === null ? null : fromLink.split(',').filter(Boolean);
+  if (want) {
+    const unknown = want.filter((w) => !c.choices.some((a) => a.name === w));
+    if (unknown.length && page.fragmentErrors) page.fragmentErrors.push(`\`activities\`: the link's activity ${unknown.join(', ')} is unknown and ignored; the activities are ${c.choices.map((a) => a.name).join(', ')}`);
+  }
   for (const a of c.choices) {
     const label = document.createElement('label');
     label.className = 'check';
@@ -59,14 +66,31 @@ function actBuild() {
     input.type = 'checkbox';
     input.name = 'activity';
     input.value = a.name;
-    input.checked = a.default_on;
+    input.checked = want ? want.includes(a.name) : a.default_on;
     input.addEventListener('change', actChosenChanged);
     label.append(input, ' ' + a.label);
     box.append(label);
   }
-  actState.chosen = c.choices.filter((a) => a.default_on).map((a) => a.name);
+  actState.chosen = actReadChosen();
   actState.built = true;
+  // this script may load after app.js sent its first request (scripts run in order, but app.js's
+  // start-up awaits the wasm module meanwhile): take the inputs as they stand
+  if (!actState.latestRequest) {
+    actSetRequest(readRequest());
+    for (const a of actState.chosen) if (a !== STS) actSend(a, actState.latestRequest, false);
+  }
   return true;
+}
+
+// The request the activities are solved for (the page's, with the chosen set); whether the motion
+// inputs changed.
+function actSetRequest(request) {
+  const req = Object.assign({}, request, { activities: Object.assign({}, request.activities, { chosen: actState.chosen }) });
+  const key = actMotionKey(req);
+  const changed = key !== actState.latestKey;
+  actState.latestRequest = req;
+  actState.latestKey = key;
+  return changed;
 }
 
 function actReadChosen() {
@@ -263,10 +287,18 @@ function actDrawSticks(cursor) {
   }
 }
 
+// The fragment's `activities` key (app.js writeFragment asks): only when not the default set.
+window.fragmentExtras = () => {
+  if (!actState.built) return [];
+  const def = SCHEMA.activities.choices.filter((a) => a.default_on).map((a) => a.name);
+  return JSON.stringify(actState.chosen) === JSON.stringify(def) ? [] : [['activities', actState.chosen.join(',')]];
+};
+
 function actChosenChanged() {
   actState.chosen = actReadChosen();
+  if (typeof writeFragment === 'function') writeFragment();
   if (actState.latestRequest) {
-    actState.latestRequest = Object.assign({}, actState.latestRequest, { activities: Object.assign({}, actState.latestRequest.activities, { chosen: actState.chosen }) });
+    actSetRequest(actState.latestRequest);
     for (const a of actState.chosen) {
       if (a === STS) continue;
       const v = actState.views[a];
@@ -283,16 +315,15 @@ window.onSolveRequested = (request, cold) => {
   if (actPrevSolveRequested) actPrevSolveRequested(request, cold);
   if (!actBuild()) return;
   actState.chosen = actReadChosen();
-  const req = Object.assign({}, request, { activities: Object.assign({}, request.activities, { chosen: actState.chosen }) });
-  const key = actMotionKey(req);
-  const motionChanged = key !== actState.latestKey;
-  actState.latestRequest = req;
-  actState.latestKey = key;
+  const motionChanged = actSetRequest(request);
+  const key = actState.latestKey;
   for (const a of actState.chosen) {
     if (a === STS) continue;
     const v = actState.views[a];
     // a cup-only change keeps each activity's motion (the union is re-optimised with the new cup)
-    if (cold || motionChanged || !v || v.key !== key) actSend(a, req, cold);
+    const slot = actState.workers[a];
+    const sameInFlight = slot && slot.busy && slot.inFlight && slot.inFlight.key === key;
+    if (cold || motionChanged || ((!v || v.key !== key) && !sameInFlight)) actSend(a, actState.latestRequest, cold);
   }
   actUpdate();
 };
@@ -306,3 +337,7 @@ window.onPlanRendered = (view, request) => {
   actState.sts = { view, simulation: view.simulation, frames: view.frames, key: actMotionKey(request) };
   actUpdate();
 };
+
+// Loaded after app.js had already built its controls (app.js awaits the wasm module meanwhile, so
+// either order happens): build the check-boxes now; otherwise the first request builds them.
+actBuild();
