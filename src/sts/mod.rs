@@ -708,6 +708,28 @@ impl SitToStand {
     }
 
 
+    /// One cold NLP run from the smooth guess at `settings.tolerance` with
+    /// `settings.max_iterations`: no stall detector, no grid continuation, no polish. What the
+    /// interior-point method does on its own (the mesh study of `hipspine convergence --table10
+    /// --direct`, docs/sit-to-stand.md); `nlp` replaces the NLP options when given (its
+    /// tolerance and iteration limit are taken from `settings`).
+    pub fn solve_direct(
+        &mut self,
+        scenario: &Scenario,
+        settings: &StsSettings,
+        nlp: Option<SolverOptions>,
+    ) -> Result<StsSolution, InputError> {
+        let mut problem = self.build(scenario, settings)?;
+        if let Some(o) = nlp {
+            problem.options.nlp = SolverOptions { tolerance: settings.tolerance, max_iterations: settings.max_iterations, ..o };
+        }
+        let ocp = self.run(&problem, None)?;
+        let attempt = SolveAttempt::of("direct", &problem, &ocp);
+        let mut sol = finish(scenario, problem, ocp);
+        sol.attempts = vec![attempt];
+        Ok(sol)
+    }
+
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.progress = progress;

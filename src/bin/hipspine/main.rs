@@ -11,6 +11,7 @@ mod bench;
 mod bench_dynamics;
 mod bench_solver;
 mod model;
+mod mesh_study;
 mod radiograph_args;
 mod bench_sts;
 mod simulate;
@@ -43,6 +44,18 @@ MODEL_OPTIONS
   convergence        Mesh convergence of the sit-to-stand: peak hip flexion, pelvic-tilt range
                      and objective for 10 … 60 segments. Options as for `simulate` but --grid;
                      --json.
+                       --table10       the mesh study instead: the eight Table 10 spines solved
+                                       cold on each grid and method (status, first attempt,
+                                       iterations, ms, peak hip flexion, recommended anteversion
+                                       and their changes against the finest grid)
+                       --methods LIST  trapezoid,hermite-simpson (default both)
+                       --grids LIST    default 10,15,20,25,35,50,70,100,140,200
+                       --scenarios LIST  default the eight of Table 10
+                       --direct        one cold NLP run per solve (no stall detector,
+                                       continuation or polish)
+                       --nlp sts|defaults  the sit-to-stand's line search or the solver's
+                       --log DIR       iteration logs of the solves that do not converge
+                       --max-iterations N  the NLP iteration limit (default 500)
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

@@ -149,6 +149,9 @@ fn to_csv(r: &StsResult) -> String {
 
 /// `hipspine convergence [--activity NAME] [--scenario NAME] [custom options] [--json]`.
 pub fn run_convergence(raw: &[String]) -> Result<(), String> {
+    if raw.iter().any(|a| a == "--table10") {
+        return crate::mesh_study::run(raw);
+    }
     let args = Args::parse(raw, &["json"])?;
     if args.string("grid").is_some() {
         return Err("`--grid` is not an option of convergence: it solves on 10, 15, 20, 25, 30, 40, 50 and 60 segments".into());

@@ -1,0 +1,246 @@
+//! `hipspine convergence --table10`: the mesh study of issue #17. Every Table 10 spine solved
+//! cold on each grid and each collocation method; converged or not (and how: the first cold
+//! attempt, or the wrapper's grid continuation), iterations, time, peak hip flexion and the
+//! recommended anteversion (Eq. 11), and their differences to the finest grid of the run.
+
+use crate::args::Args;
+use crate::implant_args::implant_from_args;
+use crate::scenario_args::settings_from_args;
+use hipspine::nlp::SolverOptions;
+use hipspine::planner::schema::InputSchema;
+use hipspine::sts::{
+    build_problem, sts_nlp_options, Scenario, SitToStand, StsSettings, SCENARIO_NAMES,
+};
+use hipspine::table10::{table10_row, PAPER_TABLE10};
+use std::io::Write;
+use std::time::Instant;
+
+/// The grids of the study (segments) unless `--grids` says otherwise.
+pub const STUDY_GRIDS: [usize; 10] = [10, 15, 20, 25, 35, 50, 70, 100, 140, 200];
+
+/// One solve of the study.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct StudyRow {
+    pub method: &'static str,
+    pub scenario: String,
+    pub segments: usize,
+    pub status: String,
+    /// Status and iterations of the first cold attempt (before any grid continuation).
+    pub first_attempt: String,
+    pub iterations: usize,
+    /// The NLP runs behind the solve: kind@segments:status/iterations.
+    pub attempts: String,
+    pub solve_ms: f64,
+    pub peak_hip_flexion_deg: f64,
+    pub recommended_anteversion_deg: f64,
+    pub restoration_iterations: usize,
+}
+
+fn list(args: &Args, name: &str) -> Option<Vec<String>> {
+    args.string(name).map(|s| {
+        s.split(',')
+            .map(|p| p.trim().to_string())
+            .filter(|p| !p.is_empty())
+            .collect()
+    })
+}
+
+/// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
+/// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]`.
+/// `--direct`: one cold NLP run per solve (no stall detector, continuation or polish,
+/// `SitToStand::solve_direct`); `--nlp defaults`: the solver's default line search instead of
+/// `sts::sts_nlp_options`; `--log DIR`: the iteration log of every solve that does not converge.
+pub fn run(raw: &[String]) -> Result<(), String> {
+    let args = Args::parse(raw, &["json", "table10", "direct"])?;
+    let schema = InputSchema::current();
+    let json = args.flag("json");
+    let _ = args.flag("table10");
+    let direct = args.flag("direct");
+    let nlp_defaults = match args.string("nlp").as_deref() {
+        None | Some("sts") => false,
+        Some("defaults") => true,
+        Some(o) => return Err(format!("`--nlp`: unknown value `{o}`, expected sts (sts::sts_nlp_options) or defaults (SolverOptions::default())")),
+    };
+    let log_dir = args.string("log");
+    let methods: Vec<String> = list(&args, "methods")
+        .unwrap_or_else(|| vec!["trapezoid".into(), "hermite-simpson".into()]);
+    for m in &methods {
+        if m != "trapezoid" && m != "hermite-simpson" {
+            return Err(format!(
+                "`--methods`: unknown method `{m}`, expected trapezoid or hermite-simpson"
+            ));
+        }
+    }
+    let grids: Vec<usize> = match list(&args, "grids") {
+        None => STUDY_GRIDS.to_vec(),
+        Some(v) => v
+            .iter()
+            .map(|s| {
+                s.parse::<usize>()
+                    .ok()
+                    .filter(|n| (8..=200).contains(n))
+                    .ok_or_else(|| {
+                        format!("`--grids`: `{s}` is not a number of segments between 8 and 200")
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+    };
+    let scenarios: Vec<String> = match list(&args, "scenarios") {
+        None => SCENARIO_NAMES.iter().map(|s| s.to_string()).collect(),
+        Some(v) => v,
+    };
+    let implant = implant_from_args(&args, &schema)?;
+    let mut settings = settings_from_args(&args, &schema)?;
+    settings.max_iterations =
+        args.integer("max-iterations", settings.max_iterations, 1, 100_000)?;
+    args.finish()?;
+    let mut rows = Vec::new();
+    let mut sts = SitToStand::new();
+    for method in &methods {
+        let hs = method == "hermite-simpson";
+        let s = StsSettings {
+            hermite_simpson: hs,
+            ..settings.clone()
+        };
+        for name in &scenarios {
+            let base = Scenario::named(name).map_err(|e| e.to_string())?;
+            let paper = PAPER_TABLE10
+                .iter()
+                .find(|p| p.scenario == name.as_str())
+                .ok_or_else(|| format!("`--scenarios`: `{name}` is not a Table 10 scenario"))?;
+            for &n in &grids {
+                let sc = Scenario {
+                    segments: n,
+                    ..base.clone()
+                };
+                let t = Instant::now();
+                let sol = if direct || nlp_defaults || log_dir.is_some() {
+                    let base = if nlp_defaults {
+                        SolverOptions::default()
+                    } else {
+                        sts_nlp_options(&s)
+                    };
+                    let o = SolverOptions {
+                        print_level: u8::from(log_dir.is_some()),
+                        ..base
+                    };
+                    if direct {
+                        sts.solve_direct(&sc, &s, Some(o))
+                            .map_err(|e| e.to_string())?
+                    } else {
+                        let mut with = SitToStand::with_builder(Box::new(
+                            move |sc: &Scenario, st: &StsSettings| {
+                                let mut p = build_problem(sc, st)?;
+                                p.options.nlp = SolverOptions {
+                                    tolerance: st.tolerance,
+                                    max_iterations: st.max_iterations,
+                                    ..o.clone()
+                                };
+                                Ok(p)
+                            },
+                        ));
+                        with.solve(&sc, &s).map_err(|e| e.to_string())?
+                    }
+                } else {
+                    sts.solve(&sc, &s).map_err(|e| e.to_string())?
+                };
+                let ms = t.elapsed().as_secs_f64() * 1e3;
+                let ant = table10_row(&sol, &implant, paper)
+                    .map(|r| r.optimal_anteversion_deg)
+                    .unwrap_or(f64::NAN);
+                let attempts: Vec<String> = sol
+                    .attempts
+                    .iter()
+                    .map(|a| format!("{}@{}:{}/{}", a.kind, a.segments, a.status, a.iterations))
+                    .collect();
+                let first = sol
+                    .attempts
+                    .first()
+                    .map(|a| format!("{}/{}", a.status, a.iterations))
+                    .unwrap_or_default();
+                let row = StudyRow {
+                    method: if hs { "hermite-simpson" } else { "trapezoid" },
+                    scenario: name.clone(),
+                    segments: n,
+                    status: sol.result.status.to_string(),
+                    first_attempt: first,
+                    iterations: sol.result.iterations,
+                    attempts: attempts.join(" "),
+                    solve_ms: ms,
+                    peak_hip_flexion_deg: sol.result.peak_hip_flexion_deg,
+                    recommended_anteversion_deg: ant,
+                    restoration_iterations: sol.ocp.nlp.restoration_iterations,
+                };
+                if let Some(dir) = log_dir
+                    .as_ref()
+                    .filter(|_| !sol.result.status.is_converged())
+                {
+                    let path = format!("{dir}/{}-{}-{n}.log", row.method, row.scenario);
+                    std::fs::write(&path, sol.ocp.nlp.log.join("\n"))
+                        .map_err(|e| format!("`--log`: cannot write `{path}`: {e}"))?;
+                }
+                if !json {
+                    eprintln!(
+                        "{:15} {:20} {:4} {:16} iters {:4} {:9.0} ms peak {:7.2} ant {:6.2}  [{}]",
+                        row.method,
+                        row.scenario,
+                        n,
+                        row.status,
+                        row.iterations,
+                        ms,
+                        row.peak_hip_flexion_deg,
+                        ant,
+                        row.attempts
+                    );
+                    let _ = std::io::stderr().flush();
+                }
+                rows.push(row);
+            }
+        }
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string(&rows).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    print_table(&rows);
+    Ok(())
+}
+
+fn print_table(rows: &[StudyRow]) {
+    println!("| method | scenario | segments | status | first cold attempt | iterations | ms | peak hip ° | Δ peak ° | cup ant ° | Δ ant ° |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        // the reference: the finest converged grid of the same method and scenario
+        let reference = rows
+            .iter()
+            .filter(|q| q.method == r.method && q.scenario == r.scenario && q.status == "converged")
+            .max_by_key(|q| q.segments);
+        let (dp, da) = match reference {
+            Some(f) => (
+                format!("{:+.2}", r.peak_hip_flexion_deg - f.peak_hip_flexion_deg),
+                format!(
+                    "{:+.2}",
+                    r.recommended_anteversion_deg - f.recommended_anteversion_deg
+                ),
+            ),
+            None => ("–".into(), "–".into()),
+        };
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {:.0} | {:.2} | {} | {:.2} | {} |",
+            r.method,
+            r.scenario,
+            r.segments,
+            r.status,
+            r.first_attempt,
+            r.iterations,
+            r.solve_ms,
+            r.peak_hip_flexion_deg,
+            dp,
+            r.recommended_anteversion_deg,
+            da
+        );
+    }
+}
