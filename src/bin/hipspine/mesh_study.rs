@@ -6,6 +6,7 @@
 use crate::args::Args;
 use crate::implant_args::implant_from_args;
 use crate::scenario_args::settings_from_args;
+use hipspine::collocation::HessianMode;
 use hipspine::nlp::SolverOptions;
 use hipspine::planner::schema::InputSchema;
 use hipspine::sts::{
@@ -34,6 +35,8 @@ pub struct StudyRow {
     pub peak_hip_flexion_deg: f64,
     pub recommended_anteversion_deg: f64,
     pub restoration_iterations: usize,
+    /// Eq. (9) at the solution.
+    pub objective: f64,
 }
 
 fn list(args: &Args, name: &str) -> Option<Vec<String>> {
@@ -62,6 +65,11 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         Some(o) => return Err(format!("`--nlp`: unknown value `{o}`, expected sts (sts::sts_nlp_options) or defaults (SolverOptions::default())")),
     };
     let log_dir = args.string("log");
+    let exact = match args.string("hessian").as_deref() {
+        None | Some("gauss-newton") => false,
+        Some("exact") => true,
+        Some(o) => return Err(format!("`--hessian`: unknown value `{o}`, expected gauss-newton or exact")),
+    };
     let methods: Vec<String> = list(&args, "methods")
         .unwrap_or_else(|| vec!["trapezoid".into(), "hermite-simpson".into()]);
     for m in &methods {
@@ -114,7 +122,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     ..base.clone()
                 };
                 let t = Instant::now();
-                let sol = if direct || nlp_defaults || log_dir.is_some() {
+                let sol = if direct || nlp_defaults || exact || log_dir.is_some() {
                     let base = if nlp_defaults {
                         SolverOptions::default()
                     } else {
@@ -124,13 +132,22 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                         print_level: u8::from(log_dir.is_some()),
                         ..base
                     };
-                    if direct {
-                        sts.solve_direct(&sc, &s, Some(o))
-                            .map_err(|e| e.to_string())?
+                    if direct && !exact {
+                        sts.solve_direct(&sc, &s, Some(o)).map_err(|e| e.to_string())?
+                    } else if direct {
+                        let mut with = SitToStand::with_builder(Box::new(move |sc: &Scenario, st: &StsSettings| {
+                            let mut p = build_problem(sc, st)?;
+                            p.options.hessian = HessianMode::Exact;
+                            Ok(p)
+                        }));
+                        with.solve_direct(&sc, &s, Some(o)).map_err(|e| e.to_string())?
                     } else {
                         let mut with = SitToStand::with_builder(Box::new(
                             move |sc: &Scenario, st: &StsSettings| {
                                 let mut p = build_problem(sc, st)?;
+                                if exact {
+                                    p.options.hessian = HessianMode::Exact;
+                                }
                                 p.options.nlp = SolverOptions {
                                     tolerance: st.tolerance,
                                     max_iterations: st.max_iterations,
@@ -170,6 +187,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     peak_hip_flexion_deg: sol.result.peak_hip_flexion_deg,
                     recommended_anteversion_deg: ant,
                     restoration_iterations: sol.ocp.nlp.restoration_iterations,
+                    objective: sol.result.objective,
                 };
                 if let Some(dir) = log_dir
                     .as_ref()
@@ -181,7 +199,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                 }
                 if !json {
                     eprintln!(
-                        "{:15} {:20} {:4} {:16} iters {:4} {:9.0} ms peak {:7.2} ant {:6.2}  [{}]",
+                        "{:15} {:20} {:4} {:16} iters {:4} {:9.0} ms peak {:7.2} ant {:6.2} J {:.6}  [{}]",
                         row.method,
                         row.scenario,
                         n,
@@ -190,6 +208,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                         ms,
                         row.peak_hip_flexion_deg,
                         ant,
+                        row.objective,
                         row.attempts
                     );
                     let _ = std::io::stderr().flush();
@@ -209,9 +228,30 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// Least-squares slope p of log|e| = c − p·log N over the points with |e| > 1e-3 (the observed
+/// order of convergence), and how many points it used.
+fn observed_order(points: &[(usize, f64)]) -> Option<(f64, usize)> {
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(_, e)| e.abs() > 1e-3)
+        .map(|(n, e)| ((*n as f64).ln(), e.abs().ln()))
+        .collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let k = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / k,
+        pts.iter().map(|p| p.1).sum::<f64>() / k,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    Some((-sxy / sxx, pts.len()))
+}
+
 fn print_table(rows: &[StudyRow]) {
-    println!("| method | scenario | segments | status | first cold attempt | iterations | ms | peak hip ° | Δ peak ° | cup ant ° | Δ ant ° |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| method | scenario | segments | status | first cold attempt | iterations | ms | peak hip ° | Δ peak ° | cup ant ° | Δ ant ° | objective |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         // the reference: the finest converged grid of the same method and scenario
         let reference = rows
@@ -229,7 +269,7 @@ fn print_table(rows: &[StudyRow]) {
             None => ("–".into(), "–".into()),
         };
         println!(
-            "| {} | {} | {} | {} | {} | {} | {:.0} | {:.2} | {} | {:.2} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.0} | {:.2} | {} | {:.2} | {} | {:.5} |",
             r.method,
             r.scenario,
             r.segments,
@@ -240,7 +280,76 @@ fn print_table(rows: &[StudyRow]) {
             r.peak_hip_flexion_deg,
             dp,
             r.recommended_anteversion_deg,
-            da
+            da,
+            r.objective
+        );
+    }
+    print_orders(rows);
+}
+
+/// The observed order per method and scenario, and the coarsest grid within 0.3°.
+fn print_orders(rows: &[StudyRow]) {
+    println!();
+    println!("Observed order of convergence (least-squares slope of log|error| against log N over the converged grids, error against the finest converged grid):");
+    println!("| method | scenario | reference grid | order, peak hip flexion | order, recommended anteversion | coarsest grid from which every finer one is within 0.3° of the reference (both) |");
+    println!("|---|---|---|---|---|---|");
+    let mut seen: Vec<(&str, &str)> = Vec::new();
+    for r in rows {
+        if seen.contains(&(r.method, r.scenario.as_str())) {
+            continue;
+        }
+        seen.push((r.method, r.scenario.as_str()));
+        let same: Vec<&StudyRow> = rows
+            .iter()
+            .filter(|q| q.method == r.method && q.scenario == r.scenario && q.status == "converged")
+            .collect();
+        let Some(reference) = same.iter().max_by_key(|q| q.segments) else {
+            continue;
+        };
+        let others: Vec<&&StudyRow> = same
+            .iter()
+            .filter(|q| q.segments < reference.segments)
+            .collect();
+        let peak: Vec<(usize, f64)> = others
+            .iter()
+            .map(|q| {
+                (
+                    q.segments,
+                    q.peak_hip_flexion_deg - reference.peak_hip_flexion_deg,
+                )
+            })
+            .collect();
+        let ant: Vec<(usize, f64)> = others
+            .iter()
+            .map(|q| {
+                (
+                    q.segments,
+                    q.recommended_anteversion_deg - reference.recommended_anteversion_deg,
+                )
+            })
+            .collect();
+        let fmt = |o: Option<(f64, usize)>| {
+            o.map(|(p, k)| format!("{p:.2} ({k} grids)"))
+                .unwrap_or_else(|| "–".into())
+        };
+        let mut within = reference.segments;
+        for q in others.iter().rev() {
+            let ok = (q.peak_hip_flexion_deg - reference.peak_hip_flexion_deg).abs() <= 0.3
+                && (q.recommended_anteversion_deg - reference.recommended_anteversion_deg).abs()
+                    <= 0.3;
+            if !ok {
+                break;
+            }
+            within = q.segments;
+        }
+        println!(
+            "| {} | {} | {} | {} | {} | {} |",
+            r.method,
+            r.scenario,
+            reference.segments,
+            fmt(observed_order(&peak)),
+            fmt(observed_order(&ant)),
+            within
         );
     }
 }
