@@ -553,3 +553,48 @@ fn cli_a_solve_that_did_not_converge_says_so_and_exits_3() {
     assert_eq!(v["scenario_inputs"]["stiffness_factor"].as_f64(), Some(1.5));
     assert_eq!(v["scenario_inputs"]["height_cm"].as_f64(), Some(170.0));
 }
+
+#[test]
+fn solve_direct_is_one_nlp_run_without_stall_detector_continuation_or_polish() {
+    // what the mesh study of #17 measures with `--direct`: the wrapper would try the neighbouring
+    // grids after a failed first attempt; solve_direct reports the one run as it ended
+    let settings = StsSettings { max_iterations: 5, ..StsSettings::default() };
+    let sc = Scenario { segments: 10, ..Scenario::named("normal").unwrap() };
+    let sol = SitToStand::new().solve_direct(&sc, &settings, None).unwrap();
+    assert_eq!(sol.result.status, SolveStatus::IterationLimit);
+    assert_eq!(sol.result.iterations, 5);
+    assert_eq!(sol.attempts.len(), 1, "{:?}", sol.attempts);
+    assert_eq!((sol.attempts[0].kind, sol.attempts[0].segments, sol.attempts[0].tolerance), ("direct", 10, 5e-5));
+    // the NLP options given replace the sit-to-stand's, with the settings' tolerance and limit
+    let o = hipspine::nlp::SolverOptions { tolerance: 1.0, max_iterations: 1, ..Default::default() };
+    let sol = SitToStand::new().solve_direct(&sc, &settings, Some(o)).unwrap();
+    assert_eq!(sol.problem.options.nlp.tolerance, 5e-5);
+    assert_eq!(sol.problem.options.nlp.max_iterations, 5);
+    assert_eq!(sol.problem.options.nlp.max_soc, 4, "the solver default, not sts_nlp_options' 1");
+}
+
+#[test]
+fn cli_convergence_table10_prints_one_row_per_solve_and_refuses_unknown_methods() {
+    let run = |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(args).output().unwrap();
+    let base = ["convergence", "--table10", "--scenarios", "normal", "--grids", "10", "--methods", "trapezoid", "--direct", "--max-iterations", "3"];
+    let out = run(&[&base[..], &["--json"]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 1);
+    assert_eq!(rows[0]["method"], "trapezoid");
+    assert_eq!(rows[0]["segments"], 10);
+    assert_eq!(rows[0]["status"], "iteration-limit");
+    assert_eq!(rows[0]["attempts"], "direct@10:iteration-limit/3");
+    // the markdown table and the observed-order table
+    let out = run(&base);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("| trapezoid | normal | 10 | iteration-limit |") && text.contains("Observed order"), "{text}");
+    for (bad, field) in [(["--methods", "euler"], "--methods"), (["--grids", "5"], "--grids"), (["--scenarios", "x"], "--scenarios")] {
+        let mut a: Vec<&str> = vec!["convergence", "--table10"];
+        a.extend(bad);
+        let out = run(&a);
+        assert_ne!(out.status.code(), Some(0));
+        assert!(String::from_utf8_lossy(&out.stderr).contains(field), "{bad:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}

@@ -68,7 +68,11 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let exact = match args.string("hessian").as_deref() {
         None | Some("gauss-newton") => false,
         Some("exact") => true,
-        Some(o) => return Err(format!("`--hessian`: unknown value `{o}`, expected gauss-newton or exact")),
+        Some(o) => {
+            return Err(format!(
+                "`--hessian`: unknown value `{o}`, expected gauss-newton or exact"
+            ))
+        }
     };
     let methods: Vec<String> = list(&args, "methods")
         .unwrap_or_else(|| vec!["trapezoid".into(), "hermite-simpson".into()]);
@@ -97,6 +101,15 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         None => SCENARIO_NAMES.iter().map(|s| s.to_string()).collect(),
         Some(v) => v,
     };
+    if let Some(bad) = scenarios
+        .iter()
+        .find(|n| !SCENARIO_NAMES.contains(&n.as_str()))
+    {
+        return Err(format!(
+            "`--scenarios`: `{bad}` is not a Table 10 scenario, expected some of {}",
+            SCENARIO_NAMES.join(", ")
+        ));
+    }
     let implant = implant_from_args(&args, &schema)?;
     let mut settings = settings_from_args(&args, &schema)?;
     settings.max_iterations =
@@ -133,14 +146,18 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                         ..base
                     };
                     if direct && !exact {
-                        sts.solve_direct(&sc, &s, Some(o)).map_err(|e| e.to_string())?
+                        sts.solve_direct(&sc, &s, Some(o))
+                            .map_err(|e| e.to_string())?
                     } else if direct {
-                        let mut with = SitToStand::with_builder(Box::new(move |sc: &Scenario, st: &StsSettings| {
-                            let mut p = build_problem(sc, st)?;
-                            p.options.hessian = HessianMode::Exact;
-                            Ok(p)
-                        }));
-                        with.solve_direct(&sc, &s, Some(o)).map_err(|e| e.to_string())?
+                        let mut with = SitToStand::with_builder(Box::new(
+                            move |sc: &Scenario, st: &StsSettings| {
+                                let mut p = build_problem(sc, st)?;
+                                p.options.hessian = HessianMode::Exact;
+                                Ok(p)
+                            },
+                        ));
+                        with.solve_direct(&sc, &s, Some(o))
+                            .map_err(|e| e.to_string())?
                     } else {
                         let mut with = SitToStand::with_builder(Box::new(
                             move |sc: &Scenario, st: &StsSettings| {
