@@ -315,7 +315,10 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
 /// fusion-L4-L3-L2 at 25 segments (issue #17, docs/solver.md): with the defaults the cold solve
 /// of the normal spine cycles near feasibility with the Gauss–Newton Hessian (dual
 /// infeasibility 0.3–1.1 from iteration 29 on, restoration at θ = 3e-8, iteration limit at
-/// 100); with these it converges in 28 iterations as before the solver rework.
+/// 100); with these it converges in 28 iterations as before the solver rework. Re-measured on
+/// every grid from 10 to 200 (`hipspine convergence --table10 --direct --nlp defaults`,
+/// docs/sit-to-stand.md "Mesh study"): with the defaults one cold run ends at the iteration limit
+/// in 15 of the 80 trapezoid cases, so these settings stay.
 pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
     SolverOptions {
         tolerance: settings.tolerance,
