@@ -315,7 +315,10 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
 /// fusion-L4-L3-L2 at 25 segments (issue #17, docs/solver.md): with the defaults the cold solve
 /// of the normal spine cycles near feasibility with the Gauss–Newton Hessian (dual
 /// infeasibility 0.3–1.1 from iteration 29 on, restoration at θ = 3e-8, iteration limit at
-/// 100); with these it converges in 28 iterations as before the solver rework.
+/// 100); with these it converges in 28 iterations as before the solver rework. Re-measured on
+/// every grid from 10 to 200 (`hipspine convergence --table10 --direct --nlp defaults`,
+/// docs/sit-to-stand.md "Mesh study"): with the defaults one cold run ends at the iteration limit
+/// in 15 of the 80 trapezoid cases, so these settings stay.
 pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
     SolverOptions {
         tolerance: settings.tolerance,
@@ -707,6 +710,28 @@ impl SitToStand {
         Ok(sol)
     }
 
+
+    /// One cold NLP run from the smooth guess at `settings.tolerance` with
+    /// `settings.max_iterations`: no stall detector, no grid continuation, no polish. What the
+    /// interior-point method does on its own (the mesh study of `hipspine convergence --table10
+    /// --direct`, docs/sit-to-stand.md); `nlp` replaces the NLP options when given (its
+    /// tolerance and iteration limit are taken from `settings`).
+    pub fn solve_direct(
+        &mut self,
+        scenario: &Scenario,
+        settings: &StsSettings,
+        nlp: Option<SolverOptions>,
+    ) -> Result<StsSolution, InputError> {
+        let mut problem = self.build(scenario, settings)?;
+        if let Some(o) = nlp {
+            problem.options.nlp = SolverOptions { tolerance: settings.tolerance, max_iterations: settings.max_iterations, ..o };
+        }
+        let ocp = self.run(&problem, None)?;
+        let attempt = SolveAttempt::of("direct", &problem, &ocp);
+        let mut sol = finish(scenario, problem, ocp);
+        sol.attempts = vec![attempt];
+        Ok(sol)
+    }
 
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
