@@ -40,7 +40,15 @@ fn every_field_is_in_the_request_and_its_default_is_the_requests() {
         for key in f.path.split('.') {
             v = &v[key];
         }
-        assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: the schema's default is not the request's", f.name);
+        if f.optional {
+            // absent from a request without it (a radiograph not measured); its default is what
+            // the plan then uses, the model's own value (tests/radiographs.rs)
+            assert!(v[f.name].is_null(), "{}: an optional field is absent from the default request", f.name);
+        } else {
+            // the schema reads its defaults from the request's `Default`, so this checks that the
+            // field's `path` and `name` reach that field in the request's JSON (a wrong path gives null)
+            assert_eq!(v[f.name].as_f64(), Some(f.default), "{}: `{}` does not reach the request's field", f.name, f.path);
+        }
         assert!(!f.label.is_empty() && !f.flag.is_empty() && f.step > 0.0, "{}", f.name);
     }
     // the names are unique (a name is a page id, a fragment key and an error field)
@@ -48,7 +56,8 @@ fn every_field_is_in_the_request_and_its_default_is_the_requests() {
     names.sort();
     names.dedup();
     assert_eq!(names.len(), schema.fields.len());
-    // the implant the CLI builds from the schema's defaults is exactly Table 9's
+    // the implant in the user's units (degrees rounded to 1e-9, as typed) converts back to the
+    // core's default implant exactly: the rounding loses nothing
     assert_eq!(ImplantInput::default().to_implant().unwrap(), Implant::default());
 }
 
@@ -70,7 +79,8 @@ fn validation_refuses_each_field_outside_its_range_by_name_range_and_value() {
     // NaN (an empty field of the page; JSON writes it as null) is refused by name too
     let mut r = good.clone();
     r.cup.implant.neck_diameter_mm = f64::NAN;
-    assert_eq!(r.validate().unwrap_err().to_string(), "`neck_diameter_mm`: must be greater than 0 and less than head_diameter_mm (28 mm), got NaN");
+    let head = good.cup.implant.head_diameter_mm; // Table 9's 28 mm head
+    assert_eq!(r.validate().unwrap_err().to_string(), format!("`neck_diameter_mm`: must be greater than 0 and less than head_diameter_mm ({head} mm), got NaN"));
     let mut r = good.clone();
     r.motion.segments = f64::NAN;
     assert_eq!(r.validate().unwrap_err().field, "segments");
@@ -82,8 +92,10 @@ fn validation_refuses_each_field_outside_its_range_by_name_range_and_value() {
     let e = with_value(&small_head, &schema, "neck_diameter_mm", 22.0).validate().unwrap_err();
     assert_eq!(e.to_string(), "`neck_diameter_mm`: must be greater than 0 and less than head_diameter_mm (22 mm), got 22");
     // the pair rule names the pair
-    let reversed = with_value(&good, &schema, "inclination_min_deg", 46.0);
-    assert_eq!(reversed.validate().unwrap_err().to_string(), "`inclination_range`: from (46°) must not be above to (45°)");
+    let top = good.cup.inclination_max_deg;
+    let reversed = with_value(&good, &schema, "inclination_min_deg", top + 1.0);
+    assert_eq!(reversed.validate().unwrap_err().to_string(), format!("`inclination_range`: from ({}°) must not be above to ({top}°)", top + 1.0));
+    assert!(with_value(&good, &schema, "inclination_min_deg", top).validate().is_ok(), "a range of one inclination is a range");
 }
 
 #[test]
@@ -118,6 +130,8 @@ fn the_cli_help_and_errors_follow_the_schema() {
 #[test]
 fn changing_one_range_changes_validation_cli_help_and_cli_error() {
     let current = InputSchema::current();
+    let Range::Closed { min: lo, max: hi } = current.field("head_diameter_mm").unwrap().range else { panic!("a closed range") };
+    assert!(lo <= 22.0 && hi >= 38.0, "the test's 38 mm head is inside the current range {lo}…{hi}");
     let mut narrowed = current.clone();
     let head = narrowed.fields.iter_mut().find(|f| f.name == "head_diameter_mm").unwrap();
     head.range = Range::Closed { min: 22.0, max: 36.0 };
@@ -127,7 +141,7 @@ fn changing_one_range_changes_validation_cli_help_and_cli_error() {
     let e = request.validate_with(&narrowed).unwrap_err();
     assert_eq!(e.to_string(), "`head_diameter_mm`: must be between 22 and 36 mm, got 38");
 
-    assert!(cli_help(&current, &["head_diameter_mm"], 0).contains("22 … 40 mm"));
+    assert!(cli_help(&current, &["head_diameter_mm"], 0).contains(&format!("{lo} … {hi} mm")));
     assert!(cli_help(&narrowed, &["head_diameter_mm"], 0).contains("22 … 36 mm"));
     // the neck's help and bound follow the head's
     assert_eq!(narrowed.field("neck_diameter_mm").unwrap().bounds(&narrowed), (0.0, 36.0));
@@ -147,4 +161,36 @@ fn every_status_has_one_string_form_in_json_display_and_as_str() {
         assert_eq!(serde_json::from_value::<SolveStatus>(json).unwrap(), st);
         assert_eq!(st.message().is_empty(), st.is_converged(), "{st}: only a converged solve goes without words");
     }
+}
+
+#[test]
+fn the_activity_inputs_are_on_the_schema_and_the_cli_reads_them_from_it() {
+    // src/planner/schema_activity.rs: the durations and the low chair as fields, the chosen set
+    // as the schema's `activities` entry; the request carries them under `activities`
+    let schema = InputSchema::current();
+    for name in ["stand_to_sit_duration_s", "reach_duration_s", "low_chair_knee_deg"] {
+        let f = schema.field(name).unwrap_or_else(|| panic!("{name} is not on the schema"));
+        assert_eq!((f.path, f.section), ("activities", "activities"));
+    }
+    let names: Vec<&str> = schema.activities.choices.iter().map(|c| c.name).collect();
+    assert_eq!(names, ["sit-to-stand", "stand-to-sit", "seated-reach", "pick-up", "low-chair"]);
+    let on: Vec<&str> = schema.activities.choices.iter().filter(|c| c.default_on).map(|c| c.name).collect();
+    assert_eq!(on, ["sit-to-stand"]);
+    assert_eq!(PlanRequest::default().activities.activities().unwrap(), vec![hipspine::activity::Activity::SitToStand]);
+    // the chosen set of a request is checked by name
+    let mut r = PlanRequest::default();
+    r.activities.chosen = vec!["pick-up".into(), "jump".into()];
+    let e = r.activities.activities().unwrap_err();
+    assert_eq!(e.field, "chosen");
+    assert!(e.message.contains("jump") && e.message.contains("seated-reach"), "{}", e.message);
+    // the CLI's help and errors come from the schema entries
+    let help = String::from_utf8(hipspine(&["--help"]).stdout).unwrap();
+    assert!(help.contains(&cli_help(&schema, &["low_chair_knee_deg"], 23)), "{help}");
+    let out = hipspine(&["simulate", "--activity", "low-chair", "--low-chair-knee", "130"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("`--low-chair-knee` must be between 60 and 120°, got 130"), "{err}");
+    let out = hipspine(&["simulate", "--activity", "pick-up", "--reach-duration-s", "9"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8(out.stderr).unwrap().contains("`--reach-duration-s` must be between 0.8 and 4 s, got 9"));
 }

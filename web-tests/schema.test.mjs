@@ -25,7 +25,9 @@ const rendered = (page, schema) => page.evaluate((schema) => schema.fields.map((
   return {
     name: f.name,
     type: el.type,
-    min: Number(el.min), max: Number(el.max), step: Number(el.step), value: Number(el.value),
+    // an optional field (a radiograph) is empty, the value used then its placeholder
+    min: Number(el.min), max: Number(el.max), step: Number(el.step), value: el.value === '' ? null : Number(el.value),
+    placeholder: el.placeholder === '' ? null : Number(el.placeholder),
     label: label ? label.firstChild.textContent : null,
     help: document.getElementById(`help-${f.name}`)?.textContent ?? null,
     section: el.closest('.fields')?.dataset.section ?? null,
@@ -35,7 +37,10 @@ const rendered = (page, schema) => page.evaluate((schema) => schema.fields.map((
 function expected(schema, f) {
   const bounds = (g) => g.range.kind === 'closed' ? [g.range.min, g.range.max] : [g.range.min, bounds(schema.fields.find((h) => h.name === g.range.field))[1]];
   const [min, max] = bounds(f);
-  return { name: f.name, type: f.control === 'range' ? 'range' : 'number', min, max, step: f.step, value: f.default, label: f.label, help: f.help, section: f.section };
+  return {
+    name: f.name, type: f.control === 'range' ? 'range' : 'number', min, max, step: f.step,
+    value: f.optional ? null : f.default, placeholder: f.optional ? f.default : null, label: f.label, help: f.help, section: f.section,
+  };
 }
 
 test('every control, preset and fused level is the schema\'s, and the wasm schema is the CLI\'s', async () => {
@@ -48,9 +53,10 @@ test('every control, preset and fused level is the schema\'s, and the wasm schem
     // the neck is below the head (0 < neck < head), not the 5–20 mm the page once had
     const neck = schema.fields.find((f) => f.name === 'neck_diameter_mm');
     assert.deepEqual(neck.range, { kind: 'below_field', min: 0, field: 'head_diameter_mm' });
-    // every input of the controls panel is a schema field or a fused level: none has numbers of its own
+    // every input of the controls panel is a schema field, a fused level or an activity: none has numbers of its own
     const inputs = await s.page.$$eval('#controls input', (els) => els.map((e) => (e.type === 'checkbox' ? `${e.name}:${e.value}` : e.id)));
-    assert.deepEqual(inputs.sort(), [...schema.fields.map((f) => f.name), ...schema.fusable_levels.map((l) => `fused:${l}`)].sort());
+    const activities = schema.activities.choices.map((c) => `activity:${c.name}`);
+    assert.deepEqual(inputs.sort(), [...schema.fields.map((f) => f.name), ...schema.fusable_levels.map((l) => `fused:${l}`), ...activities].sort());
     const presets = await s.page.$$eval('.presets button', (bs) => bs.map((b) => [b.dataset.scenario, b.textContent]));
     assert.deepEqual(presets, schema.presets.map((p) => [p.name, p.label]));
   } finally { await s.close(); }

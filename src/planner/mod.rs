@@ -5,6 +5,7 @@
 //! - [`request`] — the request types ([`PlanRequest`], [`CupRequest`], …), defaults, validation.
 //! - [`analysis`] — [`analyse_cup`]: one motion → the cup analysis ([`crate::implant::CupAnalysis`]).
 //! - [`session`] — [`PlannerSession`]: a request → everything the page shows ([`PlanView`]).
+//! - [`answer`] — [`answer::AnswerText`]: every sentence the page shows about a plan.
 //! - [`export`] — the CSV of one plan.
 //! - [`schema`] — the one description of every input (ranges, defaults, labels, flags): the
 //!   place to add an input.
@@ -12,9 +13,12 @@
 //! Results flow one way: the core (`implant`, `sts`) → the planner → `views` → the page.
 
 pub mod analysis;
+pub mod answer;
 pub mod export;
 pub mod request;
 pub mod schema;
+mod schema_radiograph;
+pub mod schema_activity;
 pub mod schema_placement;
 pub mod session;
 
@@ -25,4 +29,6 @@ pub use request::{
     CupRequest, ImplantInput, MotionInput, PatientInput, PlanRequest, SpineInput, CLINICAL_ANTEVERSION_DEG,
     CLINICAL_INCLINATION_DEG, DEFAULT_INCLINATION_RANGE_DEG, LEGACY_SITTING_KNEE_DEG,
 };
+pub use schema_radiograph::RADIOGRAPHS;
+pub use schema_activity::ActivityInput;
 pub use session::{FramesView, PlanView, PlannerSession, SimulationView, FIGURE_POINTS, WARM_START_ITERATION_CAP};

@@ -150,6 +150,8 @@ pub struct InputSchema {
     pub legacy_sitting_knee_deg: f64,
     /// ΔSS below which a spine counts as stiff (Fig. 14), °.
     pub stiff_delta_ss_deg: f64,
+    /// The chosen set of activities (`activities.chosen`, `--activities`), docs/activities.md.
+    pub activities: super::schema_activity::ActivityChoices,
     /// The placement-error inputs (not part of a plan request; src/planner/schema_placement.rs).
     pub placement: super::schema_placement::PlacementSchema,
 }
@@ -195,7 +197,7 @@ impl InputSchema {
             label,
             help: String::new(),
         };
-        let fields = vec![
+        let mut fields = vec![
             f("height_cm", "patient", "patient", "height-cm", "cm", closed(HEIGHT_RANGE_CM), d.patient.height_cm, 1.0, "Height (cm)"),
             f("mass_kg", "patient", "patient", "mass-kg", "kg", closed(MASS_RANGE_KG), d.patient.mass_kg, 0.01, "Body mass (kg)"),
             Field {
@@ -243,6 +245,8 @@ impl InputSchema {
                 ..f("segments", "motion", "advanced", "grid", "", closed((SEGMENTS_RANGE.0 as f64, SEGMENTS_RANGE.1 as f64)), d.motion.segments, 1.0, "Grid segments")
             },
         ];
+        fields.extend(super::schema_radiograph::radiograph_fields());
+        fields.extend(super::schema_activity::activity_fields());
         let presets = SCENARIO_NAMES
             .iter()
             .map(|n| {
@@ -271,6 +275,7 @@ impl InputSchema {
             },
             legacy_sitting_knee_deg: LEGACY_SITTING_KNEE_DEG,
             stiff_delta_ss_deg: STIFF_DELTA_SACRAL_SLOPE_DEG,
+            activities: super::schema_activity::activity_choices(),
             placement: super::schema_placement::placement_schema(),
         }
     }
@@ -434,7 +439,8 @@ pub fn cli_help(schema: &InputSchema, names: &[&str], indent: usize) -> String {
             )
         } else {
             let meta = if f.integer { "N" } else { "X" };
-            format!("--{} {meta}  {label}: {} (default {})", f.flag, f.help_range(schema), f.default)
+            let default = if f.optional { format!("optional; the model's {} when not given", f.default) } else { format!("default {}", f.default) };
+            format!("--{} {meta}  {label}: {} ({default})", f.flag, f.help_range(schema))
         };
         out.push_str(&pad);
         out.push_str(&line);

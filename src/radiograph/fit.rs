@@ -266,15 +266,26 @@ pub fn fit_radiographs(scenario: &Scenario, settings: &StsSettings, radiographs:
     if let Some(pfa) = r.pfa_sitting_deg {
         let pt_sit_model = pt_stand + recline + total_deg;
         let knee = 180.0 - pfa + pt_sit_model + settings.sitting_ankle_deg;
-        if !(60.0..=120.0).contains(&knee) {
+        let (klo, khi) = crate::sts::scenario::SITTING_KNEE_RANGE_DEG;
+        if !(klo..=khi).contains(&knee) {
             return Err(InputError::new(
                 "pfa_sitting_deg",
-                format!("with the seated PT of {pt_sit_model:.1}° it needs a seat with the knee at {knee:.1}°; the model's seats span 60–120° of knee flexion"),
+                format!("with the seated PT of {pt_sit_model:.1}° it needs a seat with the knee at {knee:.1}°; the model's seats span {klo}–{khi}° of knee flexion"),
             ));
         }
         settings.sitting_knee_deg = knee;
     }
-    settings.validate()?;
+    settings.validate().map_err(|e| {
+        // a posture the fit derived out of the model's range: name the measurement it came from
+        if e.field != "sitting_pelvic_tilt_deg" {
+            return e;
+        }
+        let from = ["pt_sitting_deg", "ss_sitting_deg", "ll_sitting_deg", "pt_standing_deg", "ss_standing_deg"]
+            .into_iter()
+            .find(|f| r.get(f).is_some())
+            .unwrap_or("pt_standing_deg");
+        InputError::new(from, format!("gives the model a seated pelvic tilt out of its range ({}: {})", e.field, e.message))
+    })?;
 
     if !r.is_empty() {
         scenario.shape = Some(shape);
@@ -285,8 +296,8 @@ pub fn fit_radiographs(scenario: &Scenario, settings: &StsSettings, radiographs:
     let model = Model::with_shape(&scenario.patient(), &scenario.spine(), &scenario.shape())?;
     let params = model_parameters(&model, &settings);
     let mut comparisons = Vec::new();
-    for ((name, _, _), v) in super::FIELDS.iter().zip(r.values()) {
-        if let (Some(measured), Some(m)) = (v, params.get(name)) {
+    for name in Radiographs::names() {
+        if let (Some(measured), Some(m)) = (r.get(name), params.get(name)) {
             comparisons.push(Comparison { parameter: name.to_string(), measured, model: m, residual: measured - m });
         }
     }
@@ -398,6 +409,22 @@ mod tests {
         let e = fit_radiographs(&Scenario::default(), &StsSettings::default(), &r).unwrap_err();
         assert_eq!(e.field, "pi_deg");
         assert!(e.message.contains("pt_sitting_deg"), "{e}");
+    }
+
+    #[test]
+    fn a_seated_pelvis_out_of_the_models_range_names_the_measurement() {
+        // ΔPT −3°, ΔLL 15°: the thorax reclines −18°, and the seated tilt the model is given
+        // (standing −5° + recline + the default posture's flexion) falls below 0°
+        let r = Radiographs {
+            pt_standing_deg: Some(-5.0),
+            pt_sitting_deg: Some(-8.0),
+            ll_standing_deg: Some(60.0),
+            ll_sitting_deg: Some(45.0),
+            ..Default::default()
+        };
+        let e = fit_radiographs(&Scenario::default(), &StsSettings::default(), &r).unwrap_err();
+        assert_eq!(e.field, "pt_sitting_deg", "{e}");
+        assert!(e.message.contains("sitting_pelvic_tilt_deg"), "{e}");
     }
 
     #[test]
