@@ -67,16 +67,20 @@ test('the HTML and the page script write no input range or default of their own'
   // the only numeric input attributes are the instant scrubber's (0–100 % of the motion, a view control)
   const numeric = [...html.matchAll(/<input[^>]*>/g)].map((m) => m[0]).filter((t) => /\b(min|max|step|value)=/.test(t));
   assert.deepEqual(numeric, ['<input id="scrubber" type="range" min="0" max="100" step="1" value="0">']);
-  const js = fs.readFileSync('www/app.js', 'utf8');
   const schema = cliSchema();
-  for (const f of schema.fields) {
-    // e.g. `$('head_diameter_mm').value = '28'` or `min: 22`: a field name beside one of its numbers
-    const numbers = [f.default, ...(f.range.kind === 'closed' ? [f.range.min, f.range.max] : [])];
-    for (const n of numbers) {
-      const twin = new RegExp(`${f.name}[^\\n]{0,40}[=:(,]\\s*'?${String(n).replace('.', '\\.')}\\b`);
-      assert.doesNotMatch(js, twin, `www/app.js writes ${n} for ${f.name}`);
+  // every script of the page (not only app.js): the panels build their controls from the schema too
+  for (const file of fs.readdirSync('www').filter((n) => n.endsWith('.js'))) {
+    const js = fs.readFileSync(`www/${file}`, 'utf8');
+    for (const f of schema.fields) {
+      // e.g. `$('head_diameter_mm').value = '28'` or `min: 22`: a field name beside one of its numbers
+      const numbers = [f.default, ...(f.range.kind === 'closed' ? [f.range.min, f.range.max] : [])];
+      for (const n of numbers) {
+        const twin = new RegExp(`\\b${f.name}[^\\n]{0,40}[=:(,]\\s*'?${String(n).replace('.', '\\.')}\\b`);
+        assert.doesNotMatch(js, twin, `www/${file} writes ${n} for ${f.name}`);
+      }
     }
   }
+  const js = fs.readFileSync('www/app.js', 'utf8');
   for (const literal of ['42°/23°', '0–50°', '30–50°', "= '100'", 'below 10°']) assert.ok(!js.includes(literal), `www/app.js has ${literal}`);
 });
 
