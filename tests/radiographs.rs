@@ -178,6 +178,10 @@ fn a_plan_request_takes_the_radiographs_and_refuses_a_conflicting_triple_by_name
     let old = serde_json::to_string(&PlanRequest::default()).unwrap();
     assert!(!old.contains("radiographs"));
     let back: PlanRequest = serde_json::from_str(&old).unwrap();
+    // the page sends every radiograph field, empty ones as null: the same request as none at all
+    let mut page = serde_json::to_value(PlanRequest::default()).unwrap();
+    page["radiographs"] = serde_json::json!(Radiographs::names().iter().map(|n| (n.to_string(), serde_json::Value::Null)).collect::<serde_json::Map<_, _>>());
+    assert_eq!(serde_json::from_value::<PlanRequest>(page).unwrap(), back);
     let mut session = PlannerSession::new();
     let plain = session.plan(&back, &now).unwrap();
     assert!(plain.radiographs.is_none());
