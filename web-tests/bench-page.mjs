@@ -32,6 +32,26 @@ try {
     for (let i = 0; i < 10; i++) wasm_bindgen.draw_aid_map(c, v.plots.map);
     return (performance.now() - t) / 10;
   });
+  // a measured patient (issue #14): the radiographs entered once, then the seated LL edited one
+  // degree at a time; each edit re-fits the stiffness and re-plans (warm) in the worker
+  const radiographMoves = [];
+  {
+    const enter = async (vals) => {
+      const before = await s.page.evaluate(() => window.hipspinePage.responses || 0);
+      const t = await s.page.evaluate(() => performance.now());
+      await s.page.evaluate((v) => {
+        const names = Object.keys(v);
+        for (const n of names) document.getElementById(n).value = String(v[n]);
+        document.getElementById(names[names.length - 1]).dispatchEvent(new Event('change', { bubbles: true }));
+      }, vals);
+      await s.page.waitForFunction((n) => (window.hipspinePage.responses || 0) > n && !window.hipspinePage.busy, before, { timeout: 180000 });
+      return (await s.page.evaluate(() => performance.now())) - t;
+    };
+    await enter({ pt_standing_deg: 13.5, ll_standing_deg: 60, pt_sitting_deg: 21.5, ll_sitting_deg: 45 });
+    for (let i = 0; i < 10; i++) radiographMoves.push(await enter({ ll_sitting_deg: 44 - i }));
+    // back to no radiographs (every field empty) for the benchmarks below
+    await enter({ pt_standing_deg: '', ll_standing_deg: '', pt_sitting_deg: '', ll_sitting_deg: '' });
+  }
   // all five activities chosen (www/activities.js, one worker each): slider release -> every
   // activity re-solved (warm) and the union's card and plots redrawn
   const ALL = ['sit-to-stand', 'stand-to-sit', 'seated-reach', 'pick-up', 'low-chair'];
@@ -89,6 +109,7 @@ try {
   console.log(`  slider move -> redrawn plots   median ${median(moves).toFixed(0)} ms over 20 moves (min ${Math.min(...moves).toFixed(0)}, max ${Math.max(...moves).toFixed(0)})  [< 300 ms]`);
  console.log(`  (of the 20 moves, ${unconverged} ended without convergence and kept the last good result)`);
   console.log(`  minimum-AID map redraw         ${mapMs.toFixed(1)} ms  [< 50 ms]`);
+  console.log(`  radiographs: seated LL edit -> re-fit, re-plan, redrawn  median ${median(radiographMoves).toFixed(0)} ms over ${radiographMoves.length} edits (min ${Math.min(...radiographMoves).toFixed(0)}, max ${Math.max(...radiographMoves).toFixed(0)})  [<= 300 ms]`);
   console.log(`  all five activities: first union ${allFirstMs.toFixed(0)} ms after choosing them (cold, one worker each)`);
   console.log(`  all five activities: slider move -> union redrawn  median ${median(allMoves).toFixed(0)} ms over ${allMoves.length} moves (min ${Math.min(...allMoves).toFixed(0)}, max ${Math.max(...allMoves).toFixed(0)})  [<= 600 ms]`);
   for (const [name, ms] of Object.entries(coldByActivity)) {
