@@ -32,6 +32,20 @@ try {
     for (let i = 0; i < 10; i++) wasm_bindgen.draw_aid_map(c, v.plots.map);
     return (performance.now() - t) / 10;
   });
+  // the placement panel (www/placement.js): technique change -> P field + robust cup computed
+  // in the worker (round trip) and the map redrawn with the contours; 10 changes
+  const placementMs = [];
+  const placementDrawMs = [];
+  await s.page.waitForFunction(() => (window.hipspinePage.placementResponses || 0) >= 1, null, { timeout: 120000 });
+  for (let i = 0; i < 10; i++) {
+    const t = ['robotic', 'navigation', 'freehand'][i % 3];
+    const before = await s.page.evaluate(() => window.hipspinePage.placementResponses || 0);
+    await s.page.selectOption('#placement-technique', t);
+    await s.page.waitForFunction((n) => (window.hipspinePage.placementResponses || 0) > n, before, { timeout: 60000 });
+    const [ms, draw] = await s.page.evaluate(() => [window.hipspinePage.placementMs, window.hipspinePage.placementDrawMs]);
+    placementMs.push(ms);
+    placementDrawMs.push(draw);
+  }
   // a measured patient (issue #14): the radiographs entered once, then the seated LL edited one
   // degree at a time; each edit re-fits the stiffness and re-plans (warm) in the worker
   const radiographMoves = [];
@@ -78,20 +92,6 @@ try {
     for (const t of window.hipspinePage.activities.timings) if (t.warm) (out[t.activity] = out[t.activity] || []).push(t.ms);
     return out;
   });
-  // the placement panel (www/placement.js): technique change -> P field + robust cup computed
-  // in the worker (round trip) and the map redrawn with the contours; 10 changes
-  const placementMs = [];
-  const placementDrawMs = [];
-  await s.page.waitForFunction(() => (window.hipspinePage.placementResponses || 0) >= 1, null, { timeout: 120000 });
-  for (let i = 0; i < 10; i++) {
-    const t = ['robotic', 'navigation', 'freehand'][i % 3];
-    const before = await s.page.evaluate(() => window.hipspinePage.placementResponses || 0);
-    await s.page.selectOption('#placement-technique', t);
-    await s.page.waitForFunction((n) => (window.hipspinePage.placementResponses || 0) > n, before, { timeout: 60000 });
-    const [ms, draw] = await s.page.evaluate(() => [window.hipspinePage.placementMs, window.hipspinePage.placementDrawMs]);
-    placementMs.push(ms);
-    placementDrawMs.push(draw);
-  }
   const wasmBench = await s.page.evaluate(() => wasm_bindgen.run_benchmarks());
   await s.close();
 
