@@ -88,6 +88,13 @@ test('choosing activities shows their curves, stick figures and the union recomm
     assert.deepEqual(await s.page.$$eval('#act-per-activity tbody tr', (rs) => rs.map((r) => r.dataset.activity)), CHOSEN);
     // one stick figure per chosen activity
     assert.deepEqual(await s.page.$$eval('#act-sticks canvas', (cs) => cs.map((c) => c.id)), CHOSEN.map((n) => 'act-stick-' + n));
+    // the minimum-AID maps: the union's and each activity's, drawn; the union's cell is the
+    // worst activity's, and the union's map marks its cup
+    assert.deepEqual(u.plots.maps.map((m) => m.title), ['Minimum AID over every chosen activity', ...CHOSEN.map((n) => `Minimum AID: ${n}`)]);
+    assert.equal(await s.page.$$eval('#act-maps canvas', (cs) => cs.length), CHOSEN.length + 1);
+    const [um, ...per] = u.plots.maps;
+    for (let k = 0; k < um.min_aid_deg.length; k += 97) assert.ok(Math.abs(um.min_aid_deg[k] - Math.min(...per.map((m) => m.min_aid_deg[k]))) < 1e-9, `cell ${k}`);
+    assert.ok(Math.abs(um.optimum.anteversion_deg - u.anteversion_deg) < 1e-12);
     // the union is the native CLI's (cold solves on both sides, same inputs)
     const native = cli(['optimize-cup', '--activities', CHOSEN.join(',')]);
     assert.equal(native.binding_activity, u.binding.activity);

@@ -254,6 +254,24 @@ function actRender(cursor) {
     return tr;
   }));
   actDrawSticks(cursor);
+  actDrawMaps(u.plots.maps);
+}
+
+// The minimum-AID maps from the core (src/activity/view.rs): the union's, then each activity's.
+// The maps do not depend on the instant, so they are drawn once per union.
+function actDrawMaps(maps) {
+  if (actState.mapsDrawn === maps) return;
+  const box = $('act-maps');
+  box.replaceChildren(...maps.map((m, i) => {
+    const canvas = document.createElement('canvas');
+    canvas.id = `act-map-${i}`;
+    canvas.width = 560;
+    canvas.height = 420;
+    canvas.setAttribute('aria-label', m.title);
+    return canvas;
+  }));
+  maps.forEach((m, i) => drawPlot(wasm_bindgen.draw_aid_map, `act-map-${i}`, m));
+  actState.mapsDrawn = maps;
 }
 
 // One stick figure per chosen activity at the shared instant (% of each motion).

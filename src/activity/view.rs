@@ -4,13 +4,13 @@
 //! the motions the workers returned, never in the page), with the plots and the sentences the
 //! page shows.
 
-use super::cup::{optimise_cup_for_activities, ActivityInstant, ActivityMotion, PerActivityCup};
+use super::cup::{min_aid_maps, optimise_cup_for_activities, ActivityInstant, ActivityMotion, PerActivityCup};
 use super::{Activity, ActivityResult, ActivitySolution, ActivitySolver};
 use crate::error::InputError;
 use crate::implant::{aid_trajectory, HipMotion};
 use crate::planner::session::frames_seated;
 use crate::planner::{CupRequest, FramesView, PlanRequest, WARM_START_ITERATION_CAP};
-use crate::plot::{LineKind, ShadedBand, TimeSeries, TimeSeriesPlot};
+use crate::plot::{AidMapPlot, LineKind, ShadedBand, TimeSeries, TimeSeriesPlot};
 use crate::sts::{SolveStatus, StsSettings};
 
 /// One activity's predicted motion as the page shows it.
@@ -177,6 +177,9 @@ pub struct MotionOfActivity {
 pub struct UnionPlots {
     pub hip_flexion: TimeSeriesPlot,
     pub aid: TimeSeriesPlot,
+    /// The minimum-AID maps over inclination × anteversion: the union's first (its cup marked),
+    /// then each activity's (its own optimum marked), on the plan's map grid.
+    pub maps: Vec<AidMapPlot>,
 }
 
 /// The cup for the union of the chosen activities, as the page's card shows it.
@@ -248,7 +251,31 @@ pub fn union_view(cup: &CupRequest, motions: &[MotionOfActivity]) -> Result<Unio
         });
     }
     let (inc, ant) = (rec.cup.inclination_deg(), rec.cup.anteversion_deg());
+    let mut maps = Vec::new();
+    for (name, scan) in min_aid_maps(&implant, &ms, &crate::planner::analysis::map_grid())? {
+        let m = crate::planner::analysis::aid_map(&scan);
+        let optimum = if name == "union" {
+            Some(crate::plot::CupOrientation { inclination_deg: inc, anteversion_deg: ant })
+        } else {
+            u.per_activity
+                .iter()
+                .find(|p| p.activity.name() == name)
+                .map(|p| crate::plot::CupOrientation { inclination_deg: p.recommended_inclination_deg, anteversion_deg: p.recommended_anteversion_deg })
+        };
+        maps.push(AidMapPlot {
+            title: if name == "union" { "Minimum AID over every chosen activity".into() } else { format!("Minimum AID: {name}") },
+            inclination_deg: m.inclination_deg,
+            anteversion_deg: m.anteversion_deg,
+            min_aid_deg: m.min_aid_deg,
+            show_lewinnek: true,
+            optimum,
+            manual: None,
+            probability: None,
+            robust: None,
+        });
+    }
     let plots = UnionPlots {
+        maps,
         hip_flexion: TimeSeriesPlot {
             title: "Hip flexion by activity".into(),
             y_label: "hip flexion (°)".into(),
@@ -320,6 +347,18 @@ mod tests {
         let lowest = v.plots.aid.series.iter().flat_map(|s| s.values_deg.iter().cloned()).fold(f64::INFINITY, f64::min);
         assert!((lowest - v.min_aid_deg).abs() < 1e-9);
         assert!(v.not_converged.is_empty());
+        // the maps: the union's, then each activity's; the union's map is the pointwise minimum
+        // of the activities' (a cup's minimum over the union is its worst activity), and its
+        // marked cup is the union's recommendation
+        let names: Vec<&str> = v.plots.maps.iter().map(|m| m.title.as_str()).collect();
+        assert_eq!(names, ["Minimum AID over every chosen activity", "Minimum AID: seated-reach", "Minimum AID: sit-to-stand"]);
+        let (union, a, b) = (&v.plots.maps[0], &v.plots.maps[1], &v.plots.maps[2]);
+        for k in 0..union.min_aid_deg.len() {
+            assert!((union.min_aid_deg[k] - a.min_aid_deg[k].min(b.min_aid_deg[k])).abs() < 1e-9, "cell {k}");
+        }
+        let o = union.optimum.as_ref().unwrap();
+        assert!((o.inclination_deg - v.inclination_deg).abs() < 1e-12 && (o.anteversion_deg - v.anteversion_deg).abs() < 1e-12);
+        assert_eq!(a.optimum.as_ref().unwrap().anteversion_deg, v.per_activity.iter().find(|p| p.activity == Activity::SeatedReach).unwrap().recommended_anteversion_deg);
         let twice = vec![motion(Activity::PickUp, 100.0, 0.0), motion(Activity::PickUp, 90.0, 0.0)];
         assert_eq!(union_view(&CupRequest::default(), &twice).unwrap_err().field, "chosen");
     }

@@ -15,6 +15,34 @@ pub const MAP_INCLINATION_RANGE_DEG: (f64, f64) = (20.0, 60.0);
 pub const MAP_ANTEVERSION_RANGE_DEG: (f64, f64) = crate::implant::optimise::ANTEVERSION_SEARCH_RANGE_DEG;
 pub const MAP_STEP_DEG: f64 = 1.0;
 
+/// The grid of the minimum-AID map: [`MAP_INCLINATION_RANGE_DEG`] × [`MAP_ANTEVERSION_RANGE_DEG`]
+/// at [`MAP_STEP_DEG`].
+pub fn map_grid() -> OrientationGrid {
+    OrientationGrid {
+        anteversion_min_rad: MAP_ANTEVERSION_RANGE_DEG.0.to_radians(),
+        anteversion_max_rad: MAP_ANTEVERSION_RANGE_DEG.1.to_radians(),
+        inclination_min_rad: MAP_INCLINATION_RANGE_DEG.0.to_radians(),
+        inclination_max_rad: MAP_INCLINATION_RANGE_DEG.1.to_radians(),
+        step_rad: MAP_STEP_DEG.to_radians(),
+    }
+}
+
+/// A scan's minimum AID in degrees, row-major by anteversion (the map's layout).
+pub fn aid_map(scan: &crate::implant::OrientationScan) -> AidMap {
+    let (ni, nj) = (scan.inclination_rad.len(), scan.anteversion_rad.len());
+    let mut min_aid_deg = vec![0.0; ni * nj];
+    for j in 0..nj {
+        for i in 0..ni {
+            min_aid_deg[j * ni + i] = scan.min_aid(i, j).to_degrees();
+        }
+    }
+    AidMap {
+        inclination_deg: scan.inclination_rad.iter().map(|r| r.to_degrees()).collect(),
+        anteversion_deg: scan.anteversion_rad.iter().map(|r| r.to_degrees()).collect(),
+        min_aid_deg,
+    }
+}
+
 /// How far either side of the entered stem anteversion the page shows the recommendation (°).
 pub const STEM_SENSITIVITY_STEP_DEG: f64 = 5.0;
 
@@ -38,26 +66,7 @@ pub fn analyse_cup(request: &CupRequest, motion: &HipMotion) -> Result<CupAnalys
         worst_critical_percent: zone.worst.critical.percent_of_motion,
     };
 
-    let grid = OrientationGrid {
-        anteversion_min_rad: MAP_ANTEVERSION_RANGE_DEG.0.to_radians(),
-        anteversion_max_rad: MAP_ANTEVERSION_RANGE_DEG.1.to_radians(),
-        inclination_min_rad: MAP_INCLINATION_RANGE_DEG.0.to_radians(),
-        inclination_max_rad: MAP_INCLINATION_RANGE_DEG.1.to_radians(),
-        step_rad: MAP_STEP_DEG.to_radians(),
-    };
-    let scan = scan_orientations(&implant, motion, &grid)?;
-    let (ni, nj) = (scan.inclination_rad.len(), scan.anteversion_rad.len());
-    let mut min_aid_deg = vec![0.0; ni * nj];
-    for j in 0..nj {
-        for i in 0..ni {
-            min_aid_deg[j * ni + i] = scan.min_aid(i, j).to_degrees();
-        }
-    }
-    let map = AidMap {
-        inclination_deg: scan.inclination_rad.iter().map(|r| r.to_degrees()).collect(),
-        anteversion_deg: scan.anteversion_rad.iter().map(|r| r.to_degrees()).collect(),
-        min_aid_deg,
-    };
+    let map = aid_map(&scan_orientations(&implant, motion, &map_grid())?);
     let mut stem_alternatives = Vec::new();
     for step in [-STEM_SENSITIVITY_STEP_DEG, STEM_SENSITIVITY_STEP_DEG] {
         let stem_deg = request.implant.stem_anteversion_deg + step;
