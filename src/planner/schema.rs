@@ -181,22 +181,7 @@ impl InputSchema {
         let im = ImplantInput::default();
         let stiff = Scenario::named("stiff").expect("a Table 10 name");
         let deg = "deg";
-        let f = |name, path, section, flag, unit, range, default, step, label| Field {
-            name,
-            path,
-            section,
-            flag,
-            unit,
-            range,
-            rule: None,
-            integer: false,
-            optional: false,
-            default,
-            step,
-            control: Control::Number,
-            label,
-            help: String::new(),
-        };
+        let f = Field::number;
         let mut fields = vec![
             f("height_cm", "patient", "patient", "height-cm", "cm", closed(HEIGHT_RANGE_CM), d.patient.height_cm, 1.0, "Height (cm)"),
             f("mass_kg", "patient", "patient", "mass-kg", "kg", closed(MASS_RANGE_KG), d.patient.mass_kg, 0.01, "Body mass (kg)"),
@@ -335,6 +320,39 @@ pub fn symbol(unit: &str) -> String {
 }
 
 impl Field {
+    /// A number field with no rule to another field, not whole-numbers-only, not optional, shown
+    /// as a number box, with no help text: what every field starts from (its part of the schema
+    /// sets the rest).
+    #[allow(clippy::too_many_arguments)]
+    pub fn number(
+        name: &'static str,
+        path: &'static str,
+        section: &'static str,
+        flag: &'static str,
+        unit: &'static str,
+        range: Range,
+        default: f64,
+        step: f64,
+        label: &'static str,
+    ) -> Field {
+        Field {
+            name,
+            path,
+            section,
+            flag,
+            unit,
+            range,
+            rule: None,
+            integer: false,
+            optional: false,
+            default,
+            step,
+            control: Control::Number,
+            label,
+            help: String::new(),
+        }
+    }
+
     /// The accepted values in words, the unit written `unit` after a number and another field
     /// called `other_name` with its current value `other`: "between 22 and 40 mm", "greater
     /// than 0 and less than head_diameter_mm (28 mm)".

@@ -4,7 +4,7 @@
 //! the chosen set (the page's check-boxes, the CLI's `--activities LIST`); [`ActivityInput`] is
 //! the part of a [`super::PlanRequest`] that carries them.
 
-use super::schema::{Control, Field, Range};
+use super::schema::{Field, Range};
 use crate::activity::{Activity, TaskSettings, ACTIVITY_DURATION_RANGE_S, LOW_CHAIR_KNEE_RANGE_DEG};
 use crate::error::InputError;
 
@@ -119,20 +119,8 @@ pub fn activity_choices() -> ActivityChoices {
 pub(super) fn activity_fields() -> Vec<Field> {
     let d = ActivityInput::default();
     let f = |name, flag, unit, range, default, step, label, help: &str| Field {
-        name,
-        path: "activities",
-        section: "activities",
-        flag,
-        unit,
-        range,
-        rule: None,
-        integer: false,
-        optional: false,
-        default,
-        step,
-        control: Control::Number,
-        label,
         help: help.to_string(),
+        ..Field::number(name, "activities", "activities", flag, unit, range, default, step, label)
     };
     let (lo, hi) = ACTIVITY_DURATION_RANGE_S;
     let durations = Range::Closed { min: lo, max: hi };

@@ -10,7 +10,7 @@
 //! and errors (src/bin/hipspine/placement_args.rs), the page's technique panel (SDs shown and
 //! editable), tests/schema_placement.rs.
 
-use super::schema::{cli_help, Control, Field, InputSchema, Range};
+use super::schema::{cli_help, Field, InputSchema, Range};
 use crate::error::InputError;
 use crate::implant::placement::{
     PlacementError, Technique, BIAS_RANGE_DEG, CORRELATION_RANGE, DEFAULT_PERCENTILE_PCT, PERCENTILE_RANGE_PCT, SD_ANTEVERSION_RANGE_DEG,
@@ -33,27 +33,9 @@ pub struct PlacementSchema {
 pub(super) fn placement_schema() -> PlacementSchema {
     let preset = PlacementRequest::default();
     let e = &preset.error;
-    // what every placement entry shares; each entry below sets the rest
-    let template = Field {
-        name: "",
-        path: "error",
-        section: "placement",
-        flag: "",
-        unit: "deg",
-        range: Range::Closed { min: 0.0, max: 0.0 },
-        rule: None,
-        integer: false,
-        optional: false,
-        default: 0.0,
-        step: 0.1,
-        control: Control::Number,
-        label: "",
-        help: String::new(),
-    };
     let f = |(name, flag, (min, max), default, label, help): (&'static str, &'static str, (f64, f64), f64, &'static str, &str)| Field {
-        range: Range::Closed { min, max },
         help: help.to_string(),
-        ..Field { name, flag, default, label, ..template.clone() }
+        ..Field::number(name, "error", "placement", flag, "deg", Range::Closed { min, max }, default, 0.1, label)
     };
     PlacementSchema {
         fields: vec![

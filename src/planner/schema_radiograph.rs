@@ -10,7 +10,7 @@
 //! model's own ranges (`model::SpinopelvicShape`); the others are written here, once.
 //! Signs and landmarks: docs/conventions.md (and `crate::radiograph`).
 
-use super::schema::{Control, Field, Range};
+use super::schema::{Field, Range};
 use crate::model::{Model, PELVIC_INCIDENCE_RANGE_DEG, STANDING_LORDOSIS_RANGE_DEG, STANDING_PELVIC_TILT_RANGE_DEG};
 use crate::radiograph::{model_parameters, CLOSURE_TOLERANCE_DEG};
 use crate::sts::StsSettings;
@@ -38,20 +38,9 @@ pub(super) fn radiograph_fields() -> Vec<Field> {
     // as a user would type it: 39.5, not 39.50000000000001
     let typed = |v: f64| (v * 1e9).round() / 1e9;
     let f = |name, flag, range: (f64, f64), default: f64, label, help: &str| Field {
-        name,
-        path: RADIOGRAPHS,
-        section: RADIOGRAPHS,
-        flag,
-        unit: "deg",
-        range: Range::Closed { min: range.0, max: range.1 },
-        rule: None,
-        integer: false,
         optional: true,
-        default: typed(default),
-        step: 0.1,
-        control: Control::Number,
-        label,
         help: help.to_string(),
+        ..Field::number(name, RADIOGRAPHS, RADIOGRAPHS, flag, "deg", Range::Closed { min: range.0, max: range.1 }, typed(default), 0.1, label)
     };
     vec![
         Field {
