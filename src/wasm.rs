@@ -101,6 +101,18 @@ pub fn draw_radiograph_frames(canvas: HtmlCanvasElement, plot: JsValue) -> Resul
     area.present().map_err(err)
 }
 
+/// The solver's progress callback for a page's `progress` function: called with the iteration
+/// count every fifth iteration (the page shows it while a solve runs).
+fn progress_sink(progress: Option<js_sys::Function>) -> Option<Box<dyn FnMut(usize)>> {
+    progress.map(|f| {
+        Box::new(move |iteration: usize| {
+            if iteration % 5 == 0 {
+                let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(iteration as f64));
+            }
+        }) as Box<dyn FnMut(usize)>
+    })
+}
+
 fn now_ms() -> f64 {
     // `performance.now()` on the page and in a worker; `Date.now()` if neither exposes it.
     let global = js_sys::global();
@@ -137,13 +149,7 @@ impl Planner {
     /// as "`field`: message". `progress` is called with iteration counts when available.
     pub fn plan(&mut self, request: JsValue, progress: Option<js_sys::Function>) -> Result<JsValue, JsError> {
         let request: crate::planner::PlanRequest = from_js(request, "request")?;
-        self.session.set_progress(progress.map(|f| {
-            Box::new(move |iteration: usize| {
-                if iteration % 5 == 0 {
-                    let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(iteration as f64));
-                }
-            }) as Box<dyn FnMut(usize)>
-        }));
+        self.session.set_progress(progress_sink(progress));
         let view = self.session.plan(&request, &now_ms);
         self.session.set_progress(None);
         to_js(&view.map_err(err)?)
@@ -200,13 +206,7 @@ impl ActivityPlanner {
     /// Solves this activity for `request` (a `PlanRequest`) and returns its `ActivityView`.
     pub fn plan(&mut self, request: JsValue, progress: Option<js_sys::Function>) -> Result<JsValue, JsError> {
         let request: crate::planner::PlanRequest = from_js(request, "request")?;
-        self.session.set_progress(progress.map(|f| {
-            Box::new(move |iteration: usize| {
-                if iteration % 5 == 0 {
-                    let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(iteration as f64));
-                }
-            }) as Box<dyn FnMut(usize)>
-        }));
+        self.session.set_progress(progress_sink(progress));
         to_js(&self.session.plan(&request, &now_ms).map_err(err)?)
     }
 }
