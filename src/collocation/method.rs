@@ -61,6 +61,56 @@ impl Method {
         w
     }
 
+    /// Quadrature weights (sum 1) for an integrand that jumps at the normalised times `jumps`
+    /// (each in (0, 1); a point at a jump belongs to the side after it, as the problem's own
+    /// `t < t_jump` tests do). Every segment without a jump keeps [`Method::weights`]; the segment
+    /// holding a jump at the fraction θ ∈ (0, 1] of its length integrates each side with the points
+    /// on that side only: one point takes its side's whole length; two points (0 and ½ before,
+    /// or ½ and 1 after) take the weights that integrate a linear function on that side exactly.
+    /// The trapezoid then weights the segment θ and 1 − θ (the rectangle rule before a jump at its
+    /// right node), Hermite–Simpson θ − θ², θ², 1 − θ (θ > ½) or θ, (1 − θ)², θ − θ² (θ ≤ ½; the
+    /// midpoint rule for a jump at the right node). Without this the rule averages the values of
+    /// both sides over a segment (an O(h) error in the cost, which is what held the sit-to-stand,
+    /// whose seat force drops to 0 at seat-off, to first order; docs/sit-to-stand.md).
+    /// A second jump in a segment that already holds one keeps the first's weights.
+    pub(crate) fn weights_with_jumps(self, segments: usize, jumps: &[f64]) -> Vec<f64> {
+        const EPS: f64 = 1e-9;
+        let mut w = self.weights(segments);
+        let k = segments as f64;
+        let mut done = vec![false; segments];
+        for &tj in jumps {
+            if !(tj > EPS && tj < 1.0 - EPS) {
+                continue;
+            }
+            // the segment [s/k, (s+1)/k] with s/k < tj − EPS ≤ (s+1)/k
+            let s = (((tj - EPS) * k).ceil() as usize).saturating_sub(1).min(segments - 1);
+            if done[s] {
+                continue;
+            }
+            done[s] = true;
+            let theta = ((tj - s as f64 / k) * k).clamp(0.0, 1.0);
+            let theta = if theta > 1.0 - EPS * k { 1.0 } else { theta };
+            match self {
+                Method::Trapezoidal => {
+                    w[s] += (theta - 0.5) / k;
+                    w[s + 1] += (0.5 - theta) / k;
+                }
+                Method::HermiteSimpson => {
+                    let (l, m, r) = (2 * s, 2 * s + 1, 2 * s + 2);
+                    let (wl, wm, wr) = if theta > 0.5 + EPS * k {
+                        (theta - theta * theta, theta * theta, 1.0 - theta)
+                    } else {
+                        (theta, (1.0 - theta) * (1.0 - theta), theta - theta * theta)
+                    };
+                    w[l] += (wl - 1.0 / 6.0) / k;
+                    w[m] += (wm - 4.0 / 6.0) / k;
+                    w[r] += (wr - 1.0 / 6.0) / k;
+                }
+            }
+        }
+        w
+    }
+
     /// Defect stencils (Kelly 2017 Eq. 3.4 for the trapezoid; Eq. 4.3 and 4.4 for
     /// Hermite–Simpson: the Simpson quadrature defect and the Hermite midpoint interpolation).
     pub(crate) fn stencils(self, segments: usize) -> Vec<Stencil> {
@@ -109,6 +159,49 @@ mod tests {
                 let q: f64 = tau.iter().zip(&w).map(|(t, w)| w * t.powi(d)).sum();
                 assert!((q - 1.0 / (d as f64 + 1.0)).abs() < 1e-14, "{method:?} degree {d}: {q}");
             }
+        }
+    }
+
+    /// A function linear on each side of a jump: ∫₀¹ with the jump at `tj`.
+    fn jump_integral(tj: f64, left: (f64, f64), right: (f64, f64)) -> f64 {
+        let lin = |(a, b): (f64, f64), t0: f64, t1: f64| a * (t1 - t0) + 0.5 * b * (t1 * t1 - t0 * t0);
+        lin(left, 0.0, tj) + lin(right, tj, 1.0)
+    }
+
+    #[test]
+    fn weights_with_jumps_integrate_each_side_without_mixing_them() {
+        // Piecewise constants are integrated exactly by both methods wherever the jump lies,
+        // and, by Hermite–Simpson, piecewise linears when the jump is on a node. The plain
+        // rules are not exact for a jump on a node.
+        let segments = 5;
+        for method in [Method::Trapezoidal, Method::HermiteSimpson] {
+            let tau = method.points(segments);
+            for tj in [0.4, 0.43, 0.5, 0.55, 0.6, 0.71, 0.3 + 1e-12] {
+                let w = method.weights_with_jumps(segments, &[tj]);
+                assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+                assert!(w.iter().all(|&x| x >= 0.0), "{method:?} {tj}: {w:?}");
+                let eval = |left: (f64, f64), right: (f64, f64)| -> f64 {
+                    let f = |t: f64| if t < tj - 1e-9 { left.0 + left.1 * t } else { right.0 + right.1 * t };
+                    tau.iter().zip(&w).map(|(&t, &w)| w * f(t)).sum()
+                };
+                let (l, r) = ((2.0, 0.0), (-1.0, 0.0));
+                let exact = jump_integral(tj, l, r);
+                assert!((eval(l, r) - exact).abs() < 1e-13, "{method:?} jump at {tj}: {} vs {exact}", eval(l, r));
+                let s = (tj * segments as f64 + 1e-9).fract();
+                let on_node = s < 1e-6;
+                if on_node {
+                    let plain: f64 = tau.iter().zip(&method.weights(segments)).map(|(&t, &w)| w * if t < tj - 1e-9 { 2.0 } else { -1.0 }).sum();
+                    assert!((plain - exact).abs() > 0.1 / segments as f64, "{method:?} {tj}: the plain rule is exact too");
+                }
+                // a jump on a node (0.4, 0.6 on 5 segments): Hermite–Simpson's segment before it
+                // keeps two points (the midpoint rule), so linear pieces are exact
+                if method == Method::HermiteSimpson && on_node {
+                    let (l, r) = ((2.0, 3.0), (-1.0, 0.5));
+                    assert!((eval(l, r) - jump_integral(tj, l, r)).abs() < 1e-13, "{method:?} {tj}");
+                }
+            }
+            // no jump inside: the plain weights
+            assert_eq!(method.weights_with_jumps(segments, &[0.0, 1.0]), method.weights(segments));
         }
     }
 

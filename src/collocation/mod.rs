@@ -85,6 +85,13 @@ pub trait OcpFunctions {
             self.path_constraints(t, x, u, c);
         }
     }
+    /// Times (s) at which the integrand jumps because a control is made to (e.g. the seat force,
+    /// which must vanish from seat-off on). The quadrature then integrates each side of a jump
+    /// with its own points ([`Method::weights_with_jumps`]); times outside the motion are ignored,
+    /// and so are all of them when the initial or final time is free. Default none.
+    fn jump_times(&self) -> Vec<f64> {
+        Vec::new()
+    }
     /// Number of boundary constraints.
     fn n_boundary_constraints(&self) -> usize {
         0
@@ -251,6 +258,11 @@ pub struct CollocationOptions {
     /// term at point p, whose residuals are O(1)) adds no curvature. 0 keeps every row with a
     /// non-zero multiplier. Default 1e-3 (measured in docs/solver.md, "Across meshes").
     pub curvature_threshold: f64,
+    /// Integrate each side of the problem's [`OcpFunctions::jump_times`] with its own points
+    /// ([`Method::weights_with_jumps`]) instead of the plain rule across them. Default off:
+    /// measured on the sit-to-stand (docs/sit-to-stand.md, "The seat-off jump"), it changes the
+    /// objective by 1–6 % but not the rate at which the outputs converge.
+    pub jump_quadrature: bool,
     /// The NLP solver's settings (tolerance, iteration limit, …). Default
     /// [`SolverOptions::default`] with tolerance 1e-8.
     pub nlp: SolverOptions,
@@ -263,6 +275,7 @@ impl Default for CollocationOptions {
             segments: 25,
             hessian: HessianMode::Exact,
             curvature_threshold: 1e-3,
+            jump_quadrature: false,
             nlp: SolverOptions::default(),
         }
     }

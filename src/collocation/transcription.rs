@@ -157,7 +157,12 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             nc: f.n_path_constraints() + if implicit { nx } else { 0 },
             nb: f.n_boundary_constraints(),
             tau: o.method.points(o.segments),
-            w: o.method.weights(o.segments),
+            w: {
+                let fixed = b.initial_time.lower == b.initial_time.upper && b.final_time.lower == b.final_time.upper;
+                let (t0, tf) = (b.initial_time.lower, b.final_time.lower);
+                let jumps: Vec<f64> = if o.jump_quadrature && fixed && tf > t0 { f.jump_times().iter().map(|t| (t - t0) / (tf - t0)).collect() } else { Vec::new() };
+                o.method.weights_with_jumps(o.segments, &jumps)
+            },
             n_def: stencils.len() * nx,
             stencils,
             b_of_point,

@@ -330,6 +330,7 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
         segments: scenario.segments,
         hessian: HessianMode::GaussNewton,
         curvature_threshold: CollocationOptions::default().curvature_threshold,
+        jump_quadrature: false,
         nlp: sts_nlp_options(settings),
     };
     Ok(OcpProblem { functions, bounds: b, guess, options })

@@ -296,6 +296,11 @@ impl OcpFunctions for StsFunctions {
         self.residuals_from(&pq, u, r);
         self.constraints_from(&pq, t, x, u, c);
     }
+    /// Seat contact and seat-off: the seat force may jump there (to 0 at seat-off), and with it
+    /// every torque of the cost. Infinite or out-of-motion times are dropped by the transcription.
+    fn jump_times(&self) -> Vec<f64> {
+        [self.seat_on_time_s, self.seat_off_time_s].into_iter().filter(|t| t.is_finite()).collect()
+    }
     fn n_boundary_constraints(&self) -> usize {
         1
     }
