@@ -5,8 +5,9 @@
 //! Gauss–Newton-plus-constraint-curvature Hessian (the mesh study's table (d) setting).
 //! docs/sit-to-stand.md, "What holds the mesh convergence".
 //!
-//! `cargo run --profile test --example spine_end_posture [SCENARIO] [GRIDS]`
-//! (default normal 25,50,100,140,200)
+//! `cargo run --profile test --example spine_end_posture [SCENARIO] [GRIDS] [junctions]`
+//! (default normal 25,50,100,140,200, the uniform grid; `junctions`:
+//! `CollocationOptions::junctions`)
 
 use hipspine::collocation::HessianMode;
 use hipspine::sts::{build_problem, Scenario, SitToStand, StsSettings};
@@ -20,17 +21,20 @@ fn main() {
         .split(',')
         .map(|g| g.trim().parse().expect("GRIDS: whole numbers separated by commas"))
         .collect();
-    println!("{name}: method, segments → status, iterations, objective (torque + jerk part), peak hip flexion, T6–T5 at the start, at the end: lumbar lordosis, T6–T5, pelvic tilt (°)");
+    let junctions = args.next().as_deref() == Some("junctions");
+    println!("{name}{}: method, segments → status, iterations, objective (torque + jerk part), peak hip flexion, T6–T5 at the start, at the end: lumbar lordosis, T6–T5, pelvic tilt (°)", if junctions { ", junctions at seat-off" } else { "" });
     for hs in [false, true] {
         for &n in &grids {
-            let mut sts = SitToStand::with_builder(Box::new(|sc: &Scenario, st: &StsSettings| {
+            let mut sts = SitToStand::with_builder(Box::new(move |sc: &Scenario, st: &StsSettings| {
                 let mut p = build_problem(sc, st)?;
                 p.options.hessian = HessianMode::GaussNewtonConstraints;
+                p.options.junctions = junctions;
                 Ok(p)
             }));
             let scenario = Scenario { segments: n, ..Scenario::named(&name).expect("a Table 10 name") };
             let settings = StsSettings { hermite_simpson: hs, max_iterations: 500, ..Default::default() };
-            let r = sts.solve_direct(&scenario, &settings, None).expect("valid scenario").result;
+            let sol = sts.solve_direct(&scenario, &settings, None).expect("valid scenario");
+            let r = sol.result;
             let t6 = &r.joint_angles_deg["T6-T5"];
             let last = r.lumbar_lordosis_deg.len() - 1;
             println!(
@@ -47,6 +51,14 @@ fn main() {
                 t6[last],
                 r.pelvic_tilt_deg[last]
             );
+            // where the collocation error estimate (Kelly 2017 §5.3) sits: the largest segments
+            let e = &sol.ocp.segment_error;
+            let nodes = sol.ocp.node_indices();
+            let total: f64 = e.iter().sum();
+            let mut order: Vec<usize> = (0..e.len()).collect();
+            order.sort_by(|&a, &b| e[b].total_cmp(&e[a]));
+            let top: Vec<String> = order.iter().take(4).map(|&k| format!("{:.3}–{:.3} s {:.0} %", sol.ocp.time[nodes[k]], sol.ocp.time[nodes[k + 1]], 100.0 * e[k] / total)).collect();
+            println!("{:<21} error estimate {total:.3e}, largest segments: {}", "", top.join(", "));
         }
     }
 }

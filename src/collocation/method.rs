@@ -111,6 +111,57 @@ impl Method {
         w
     }
 
+    /// Normalised times of the points of a grid with segment lengths `h` (normalised, sum 1):
+    /// nodes at the cumulative sums, and for Hermite–Simpson the midpoints between them.
+    pub(crate) fn mesh_points(self, h: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0];
+        let mut t = 0.0;
+        for (s, &hs) in h.iter().enumerate() {
+            let end = if s + 1 == h.len() { 1.0 } else { t + hs };
+            if self == Method::HermiteSimpson {
+                out.push(t + 0.5 * (end - t));
+            }
+            out.push(end);
+            t = end;
+        }
+        out
+    }
+
+    /// [`Method::weights`] on the grid of segment lengths `h` (normalised, sum 1).
+    pub(crate) fn mesh_weights(self, h: &[f64]) -> Vec<f64> {
+        let mut w = vec![0.0; self.n_points(h.len())];
+        for (s, &hs) in h.iter().enumerate() {
+            match self {
+                Method::Trapezoidal => {
+                    w[s] += 0.5 * hs;
+                    w[s + 1] += 0.5 * hs;
+                }
+                Method::HermiteSimpson => {
+                    w[2 * s] += hs / 6.0;
+                    w[2 * s + 1] += 4.0 * hs / 6.0;
+                    w[2 * s + 2] += hs / 6.0;
+                }
+            }
+        }
+        w
+    }
+
+    /// [`Method::stencils`] on the grid of segment lengths `h` (normalised, sum 1).
+    pub(crate) fn mesh_stencils(self, h: &[f64]) -> Vec<Stencil> {
+        let mut out = Vec::new();
+        for (s, &hs) in h.iter().enumerate() {
+            match self {
+                Method::Trapezoidal => out.push(Stencil { a: vec![(s + 1, 1.0), (s, -1.0)], b: vec![(s, -0.5 * hs), (s + 1, -0.5 * hs)] }),
+                Method::HermiteSimpson => {
+                    let (l, m, r) = (2 * s, 2 * s + 1, 2 * s + 2);
+                    out.push(Stencil { a: vec![(m, 1.0), (l, -0.5), (r, -0.5)], b: vec![(l, -hs / 8.0), (r, hs / 8.0)] });
+                    out.push(Stencil { a: vec![(r, 1.0), (l, -1.0)], b: vec![(l, -hs / 6.0), (m, -4.0 * hs / 6.0), (r, -hs / 6.0)] });
+                }
+            }
+        }
+        out
+    }
+
     /// Defect stencils (Kelly 2017 Eq. 3.4 for the trapezoid; Eq. 4.3 and 4.4 for
     /// Hermite–Simpson: the Simpson quadrature defect and the Hermite midpoint interpolation).
     pub(crate) fn stencils(self, segments: usize) -> Vec<Stencil> {
@@ -202,6 +253,33 @@ mod tests {
             }
             // no jump inside: the plain weights
             assert_eq!(method.weights_with_jumps(segments, &[0.0, 1.0]), method.weights(segments));
+        }
+    }
+
+    #[test]
+    fn mesh_rules_are_exact_on_uneven_grids_and_match_the_uniform_ones() {
+        let h = [0.1, 0.35, 1e-7, 0.25, 0.3 - 1e-7];
+        for (method, degree) in [(Method::Trapezoidal, 1), (Method::HermiteSimpson, 3)] {
+            let tau = method.mesh_points(&h);
+            let w = method.mesh_weights(&h);
+            assert_eq!(tau.len(), method.n_points(h.len()));
+            for d in 0..=degree {
+                let q: f64 = tau.iter().zip(&w).map(|(t, w)| w * t.powi(d)).sum();
+                assert!((q - 1.0 / (d as f64 + 1.0)).abs() < 1e-14, "{method:?} degree {d}: {q}");
+            }
+            let (x, f): (fn(f64) -> f64, fn(f64) -> f64) = match method {
+                Method::Trapezoidal => (|t| t * t, |t| 2.0 * t),
+                Method::HermiteSimpson => (|t| t * t * t, |t| 3.0 * t * t),
+            };
+            for st in method.mesh_stencils(&h) {
+                let d: f64 = st.a.iter().map(|&(p, a)| a * x(tau[p])).sum::<f64>() + st.b.iter().map(|&(p, b)| b * f(tau[p])).sum::<f64>();
+                assert!(d.abs() < 1e-14, "{method:?}: defect {d}");
+            }
+            let k = 4;
+            let uniform = vec![1.0 / k as f64; k];
+            let close = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-15);
+            assert!(close(&method.mesh_points(&uniform), &method.points(k)));
+            assert!(close(&method.mesh_weights(&uniform), &method.weights(k)));
         }
     }
 

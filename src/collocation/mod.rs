@@ -263,6 +263,12 @@ pub struct CollocationOptions {
     /// measured on the sit-to-stand (docs/sit-to-stand.md, "The seat-off jump"), it changes the
     /// objective by 1–6 % but not the rate at which the outputs converge.
     pub jump_quadrature: bool,
+    /// Split the grid at the problem's [`OcpFunctions::jump_times`] into phases: each phase gets
+    /// its share of `segments` (uniform within it) and each jump a pair of nodes
+    /// [`JUNCTION_GAP`] apart, the left and the right limit, so that the controls (and every
+    /// point function) may jump there and each phase is collocated as a smooth problem
+    /// (the NLP has one more point per jump). Default off (docs/sit-to-stand.md, "Junctions").
+    pub junctions: bool,
     /// The NLP solver's settings (tolerance, iteration limit, …). Default
     /// [`SolverOptions::default`] with tolerance 1e-8.
     pub nlp: SolverOptions,
@@ -276,6 +282,7 @@ impl Default for CollocationOptions {
             hessian: HessianMode::Exact,
             curvature_threshold: 1e-3,
             jump_quadrature: false,
+            junctions: false,
             nlp: SolverOptions::default(),
         }
     }
@@ -383,11 +390,65 @@ impl<F: OcpFunctions> OcpProblem<F> {
     }
 }
 
+/// Normalised length of the segment between the two nodes of a junction (the left and the
+/// right limit at a jump time, [`CollocationOptions::junctions`]): 1e-7 of the motion (0.16 µs of
+/// a 1.6 s sit-to-stand), far above the 1e-9 s by which the problems tell the sides of a jump
+/// apart and far below any segment.
+pub const JUNCTION_GAP: f64 = 1e-7;
+
+/// The segment lengths (normalised, sum 1) of the grid of `problem` with junctions
+/// ([`CollocationOptions::junctions`]); `None` for the uniform grid (junctions off, no jump
+/// inside the motion, a free initial or final time, or fewer segments than phases).
+pub(crate) fn junction_mesh<F: OcpFunctions>(problem: &OcpProblem<F>) -> Option<Vec<f64>> {
+    let o = &problem.options;
+    let b = &problem.bounds;
+    let fixed = b.initial_time.lower == b.initial_time.upper && b.final_time.lower == b.final_time.upper;
+    let (t0, tf) = (b.initial_time.lower, b.final_time.lower);
+    if !o.junctions || !fixed || !(tf > t0) {
+        return None;
+    }
+    let mut cuts: Vec<f64> = problem.functions.jump_times().iter().map(|t| (t - t0) / (tf - t0)).filter(|&c| c > 1e-6 && c < 1.0 - 1e-6).collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    let n = o.segments;
+    if cuts.is_empty() || n < cuts.len() + 1 {
+        return None;
+    }
+    let ends: Vec<f64> = std::iter::once(0.0).chain(cuts).chain(std::iter::once(1.0)).collect();
+    let len: Vec<f64> = ends.windows(2).map(|w| w[1] - w[0]).collect();
+    let mut count: Vec<usize> = len.iter().map(|l| ((l * n as f64).round() as usize).max(1)).collect();
+    // the phases' shares to `n` in all: take from the most finely divided, give to the coarsest
+    while count.iter().sum::<usize>() > n {
+        let i = (0..len.len()).filter(|&i| count[i] > 1).min_by(|&a, &b| (len[a] / count[a] as f64).total_cmp(&(len[b] / count[b] as f64)))?;
+        count[i] -= 1;
+    }
+    while count.iter().sum::<usize>() < n {
+        let i = (0..len.len()).max_by(|&a, &b| (len[a] / count[a] as f64).total_cmp(&(len[b] / count[b] as f64)))?;
+        count[i] += 1;
+    }
+    let mut h = Vec::with_capacity(n + len.len() - 1);
+    for (i, (&l, &c)) in len.iter().zip(&count).enumerate() {
+        let last = i + 1 == len.len();
+        let l = if last { l } else { l - JUNCTION_GAP };
+        h.extend(std::iter::repeat(l / c as f64).take(c));
+        if !last {
+            h.push(JUNCTION_GAP);
+        }
+    }
+    Some(h)
+}
+
+/// Number of segments of the transcription of `problem`: `options.segments`, plus one per
+/// junction.
+pub(crate) fn transcribed_segments<F: OcpFunctions>(problem: &OcpProblem<F>) -> usize {
+    junction_mesh(problem).map_or(problem.options.segments, |h| h.len())
+}
+
 /// Number of NLP variables of the transcription of `problem`.
 fn n_nlp_variables<F: OcpFunctions>(problem: &OcpProblem<F>) -> usize {
     let f = &problem.functions;
     let per_point = f.n_states() + f.n_controls() + if f.dynamics_form() == DynamicsForm::Implicit { f.n_states() } else { 0 };
-    2 + problem.options.method.n_points(problem.options.segments) * per_point
+    2 + problem.options.method.n_points(transcribed_segments(problem)) * per_point
 }
 
 /// Solves optimal-control problems; keeps the NLP solver (and its symbolic factorisation)
@@ -439,7 +500,7 @@ impl CollocationSolver {
         }
         let o = &problem.options;
         let n_vars = n_nlp_variables(problem);
-        if previous.method == o.method && previous.segments == o.segments && previous.nlp.x.len() == n_vars {
+        if previous.method == o.method && previous.segments == transcribed_segments(problem) && previous.nlp.x.len() == n_vars {
             self.solve_with_callback(problem, Some(previous), callback)
         } else {
             self.refine_with_callback(problem, previous, callback)
@@ -486,8 +547,9 @@ impl CollocationSolver {
         problem.validate()?;
         let o = &problem.options;
         let n_vars = n_nlp_variables(problem);
+        let segments = transcribed_segments(problem);
         let warm = warm.filter(|p| {
-            p.method == o.method && p.segments == o.segments && p.nlp.x.len() == n_vars && p.nlp.x.iter().all(|v| v.is_finite())
+            p.method == o.method && p.segments == segments && p.nlp.x.len() == n_vars && p.nlp.x.iter().all(|v| v.is_finite())
         });
         self.nlp.set_options(problem.options.nlp.clone())?;
         let tr = Transcription::new(problem);

@@ -12,6 +12,9 @@ use crate::nlp::{Solution, SolverStatus};
 pub struct OcpSolution {
     pub method: Method,
     pub segments: usize,
+    /// Whether the segments are of equal length (else junctions split the grid,
+    /// [`super::CollocationOptions::junctions`]).
+    pub uniform: bool,
     /// Times of the points in seconds (nodes, and midpoints for Hermite–Simpson).
     pub time: Vec<f64>,
     pub state: Vec<Vec<f64>>,
@@ -50,6 +53,10 @@ impl OcpSolution {
         let t0 = self.time[0];
         let tf = self.time[self.time.len() - 1];
         let t = t.clamp(t0, tf);
+        if !self.uniform {
+            let k = nodes.partition_point(|&i| self.time[i] <= t).saturating_sub(1).min(self.segments - 1);
+            return (k, t - self.time[nodes[k]], self.time[nodes[k + 1]] - self.time[nodes[k]]);
+        }
         let h = (tf - t0) / self.segments as f64;
         let k = (((t - t0) / h).floor() as usize).min(self.segments - 1);
         (k, t - self.time[nodes[k]], h)

@@ -53,6 +53,8 @@ pub struct Transcription<'a, F: OcpFunctions> {
     guess: &'a Guess,
     method: Method,
     segments: usize,
+    /// Uniform segments (no junctions).
+    uniform: bool,
     hessian: HessianMode,
     /// See [`super::CollocationOptions::curvature_threshold`].
     curvature_threshold: f64,
@@ -130,8 +132,13 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         let o = &problem.options;
         let (nx, nu) = (f.n_states(), f.n_controls());
         let implicit = f.dynamics_form() == DynamicsForm::Implicit;
-        let np = o.method.n_points(o.segments);
-        let stencils = o.method.stencils(o.segments);
+        let mesh = super::junction_mesh(problem);
+        let segments = mesh.as_ref().map_or(o.segments, |h| h.len());
+        let np = o.method.n_points(segments);
+        let stencils = match &mesh {
+            Some(h) => o.method.mesh_stencils(h),
+            None => o.method.stencils(o.segments),
+        };
         let mut b_of_point = vec![Vec::new(); np];
         for (s, st) in stencils.iter().enumerate() {
             for &(p, b) in &st.b {
@@ -144,7 +151,8 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             bounds: b,
             guess,
             method: o.method,
-            segments: o.segments,
+            segments,
+            uniform: mesh.is_none(),
             hessian: o.hessian,
             curvature_threshold: o.curvature_threshold,
             nx,
@@ -156,8 +164,13 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             nr: f.n_path_residuals(),
             nc: f.n_path_constraints() + if implicit { nx } else { 0 },
             nb: f.n_boundary_constraints(),
-            tau: o.method.points(o.segments),
-            w: {
+            tau: match &mesh {
+                Some(h) => o.method.mesh_points(h),
+                None => o.method.points(o.segments),
+            },
+            w: if let Some(h) = &mesh {
+                o.method.mesh_weights(h)
+            } else {
                 let fixed = b.initial_time.lower == b.initial_time.upper && b.final_time.lower == b.final_time.upper;
                 let (t0, tf) = (b.initial_time.lower, b.final_time.lower);
                 let jumps: Vec<f64> = if o.jump_quadrature && fixed && tf > t0 { f.jump_times().iter().map(|t| (t - t0) / (tf - t0)).collect() } else { Vec::new() };
@@ -630,6 +643,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         let mut sol = OcpSolution {
             method: self.method,
             segments: self.segments,
+            uniform: self.uniform,
             time,
             state,
             control,

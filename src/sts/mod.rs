@@ -331,6 +331,7 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
         hessian: HessianMode::GaussNewton,
         curvature_threshold: CollocationOptions::default().curvature_threshold,
         jump_quadrature: false,
+        junctions: false,
         nlp: sts_nlp_options(settings),
     };
     Ok(OcpProblem { functions, bounds: b, guess, options })
@@ -916,6 +917,25 @@ fn quadrature_weights(ocp: &OcpSolution) -> Vec<f64> {
     let t = ocp.time[np - 1] - ocp.time[0];
     let k = ocp.segments as f64;
     let mut w = vec![0.0; np];
+    if !ocp.uniform {
+        // segments of their own lengths (junctions at seat-off)
+        let nodes = ocp.node_indices();
+        for s in 0..ocp.segments {
+            let h = ocp.time[nodes[s + 1]] - ocp.time[nodes[s]];
+            match ocp.method {
+                Method::Trapezoidal => {
+                    w[s] += 0.5 * h;
+                    w[s + 1] += 0.5 * h;
+                }
+                Method::HermiteSimpson => {
+                    w[2 * s] += h / 6.0;
+                    w[2 * s + 1] += 4.0 * h / 6.0;
+                    w[2 * s + 2] += h / 6.0;
+                }
+            }
+        }
+        return w;
+    }
     match ocp.method {
         Method::Trapezoidal => {
             for s in 0..ocp.segments {

@@ -62,6 +62,8 @@ MODEL_OPTIONS
                                        X·2σT·w_p add no curvature (default 1e-3)
                        --jump-quadrature  each side of the seat-off integrated with its
                                        own points (docs/sit-to-stand.md, The seat-off jump)
+                       --junctions     the grid split at seat-off into two phases joined by
+                                       a left and a right node: the controls may jump there
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

@@ -51,14 +51,15 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
-/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X] [--jump-quadrature]`.
+/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X] [--jump-quadrature] [--junctions]`.
 /// `--jump-quadrature`: each side of the seat-off (and seat contact) integrated with its own
-/// points (`CollocationOptions::jump_quadrature`).
+/// points (`CollocationOptions::jump_quadrature`); `--junctions`: the grid split at seat-off
+/// into two phases joined by a left and a right node (`CollocationOptions::junctions`).
 /// `--direct`: one cold NLP run per solve (no stall detector, continuation or polish,
 /// `SitToStand::solve_direct`); `--nlp defaults`: the solver's default line search instead of
 /// `sts::sts_nlp_options`; `--log DIR`: the iteration log of every solve that does not converge.
 pub fn run(raw: &[String]) -> Result<(), String> {
-    let args = Args::parse(raw, &["json", "table10", "direct", "jump-quadrature"])?;
+    let args = Args::parse(raw, &["json", "table10", "direct", "jump-quadrature", "junctions"])?;
     let schema = InputSchema::current();
     let json = args.flag("json");
     let _ = args.flag("table10");
@@ -88,7 +89,8 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         )?),
     };
     let jump_quadrature = args.flag("jump-quadrature");
-    let custom_hessian = hessian.is_some() || curvature_threshold.is_some() || jump_quadrature;
+    let junctions = args.flag("junctions");
+    let custom_hessian = hessian.is_some() || curvature_threshold.is_some() || jump_quadrature || junctions;
     let methods: Vec<String> = list(&args, "methods")
         .unwrap_or_else(|| vec!["trapezoid".into(), "hermite-simpson".into()]);
     for m in &methods {
@@ -161,6 +163,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                         p.options.curvature_threshold = c;
                     }
                     p.options.jump_quadrature = jump_quadrature;
+                    p.options.junctions = junctions;
                     Ok(p)
                 };
                 let sol = if direct || nlp_defaults || custom_hessian || log_dir.is_some() {
