@@ -5,9 +5,9 @@
 //! Gauss–Newton-plus-constraint-curvature Hessian (the mesh study's table (d) setting).
 //! docs/sit-to-stand.md, "What holds the mesh convergence".
 //!
-//! `cargo run --profile test --example spine_end_posture [SCENARIO] [GRIDS] [junctions]`
-//! (default normal 25,50,100,140,200, the uniform grid; `junctions`:
-//! `CollocationOptions::junctions`)
+//! `cargo run --profile test --example spine_end_posture [SCENARIO] [GRIDS] [junctions] [tol=X]
+//! [method=trapezoid|hermite-simpson]` (default normal 25,50,100,140,200, the uniform grid, the
+//! sit-to-stand's NLP tolerance 5e-5, both methods; `junctions`: `CollocationOptions::junctions`)
 
 use hipspine::collocation::HessianMode;
 use hipspine::sts::{build_problem, Scenario, SitToStand, StsSettings};
@@ -21,9 +21,20 @@ fn main() {
         .split(',')
         .map(|g| g.trim().parse().expect("GRIDS: whole numbers separated by commas"))
         .collect();
-    let junctions = args.next().as_deref() == Some("junctions");
+    let rest: Vec<String> = args.collect();
+    let junctions = rest.iter().any(|a| a == "junctions");
+    let tolerance: f64 = rest
+        .iter()
+        .find_map(|a| a.strip_prefix("tol="))
+        .map_or(StsSettings::default().tolerance, |t| t.parse().expect("tol=X: a number"));
+    let methods: Vec<bool> = match rest.iter().find_map(|a| a.strip_prefix("method=")) {
+        Some("trapezoid") => vec![false],
+        Some("hermite-simpson") => vec![true],
+        _ => vec![false, true],
+    };
     println!("{name}{}: method, segments → status, iterations, objective (torque + jerk part), peak hip flexion, T6–T5 at the start, at the end: lumbar lordosis, T6–T5, pelvic tilt (°)", if junctions { ", junctions at seat-off" } else { "" });
-    for hs in [false, true] {
+    println!("NLP tolerance {tolerance:e}");
+    for hs in methods {
         for &n in &grids {
             let mut sts = SitToStand::with_builder(Box::new(move |sc: &Scenario, st: &StsSettings| {
                 let mut p = build_problem(sc, st)?;
@@ -32,7 +43,7 @@ fn main() {
                 Ok(p)
             }));
             let scenario = Scenario { segments: n, ..Scenario::named(&name).expect("a Table 10 name") };
-            let settings = StsSettings { hermite_simpson: hs, max_iterations: 500, ..Default::default() };
+            let settings = StsSettings { hermite_simpson: hs, max_iterations: 500, tolerance, ..Default::default() };
             let sol = sts.solve_direct(&scenario, &settings, None).expect("valid scenario");
             let r = sol.result;
             let t6 = &r.joint_angles_deg["T6-T5"];

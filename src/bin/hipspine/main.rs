@@ -64,6 +64,8 @@ MODEL_OPTIONS
                                        own points (docs/sit-to-stand.md, The seat-off jump)
                        --junctions     the grid split at seat-off into two phases joined by
                                        a left and a right node: the controls may jump there
+                       --tolerance X   the NLP tolerance of the reported solution (default
+                                       the sit-to-stand's, 5e-5)
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

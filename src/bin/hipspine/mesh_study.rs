@@ -51,7 +51,7 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
-/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X] [--jump-quadrature] [--junctions]`.
+/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X] [--jump-quadrature] [--junctions] [--tolerance X]`.
 /// `--jump-quadrature`: each side of the seat-off (and seat contact) integrated with its own
 /// points (`CollocationOptions::jump_quadrature`); `--junctions`: the grid split at seat-off
 /// into two phases joined by a left and a right node (`CollocationOptions::junctions`).
@@ -131,6 +131,13 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let mut settings = settings_from_args(&args, &schema)?;
     settings.max_iterations =
         args.integer("max-iterations", settings.max_iterations, 1, 100_000)?;
+    if let Some(v) = args.string("tolerance") {
+        settings.tolerance = v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| (1e-10..=1e-2).contains(x))
+            .ok_or_else(|| format!("`--tolerance`: `{v}` is not a number from 1e-10 to 1e-2"))?;
+    }
     args.finish()?;
     let mut rows = Vec::new();
     let mut sts = SitToStand::new();
