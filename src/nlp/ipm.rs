@@ -8,18 +8,17 @@
 // Index loops mirror the equations (j: internal variable, i: row).
 #![allow(clippy::needless_range_loop)]
 
-use super::barrier;
+use super::barrier::{self, AdaptiveMu, BoundStep, Decision, Progress, TAU_MIN};
 use super::convergence::{opt_error, Termination};
 use super::formulation::{norm_1, norm_inf, push_inside, relax, Bounds, Internal, Iterate, Layout, StructureKey};
 use super::kkt::{KktSystem, LdltFactor, DELTA_C_STATIC};
 use super::linesearch::{tiny_step, Direction, Filter, Search};
-use super::options::{IterationInfo, Solution, SolverOptions, SolverStatus, WarmStart};
+use super::options::{IterationInfo, MuOracle, MuStrategy, Solution, SolverOptions, SolverStatus, WarmStart};
 use super::restoration::{restore, RestoCache, RestoOutcome};
 use super::scaling::{Scaled, Scaling};
 use super::NlpProblem;
 use crate::error::InputError;
 
-const TAU_MIN: f64 = 0.99; // fraction-to-the-boundary τ_min
 const KAPPA_SIGMA: f64 = 1e10; // z safeguard κ_Σ
 /// Ipopt `nlp_scaling_min_value`.
 const SCALING_MIN_VALUE: f64 = 1e-8;
@@ -91,6 +90,8 @@ impl NlpSolver {
             dual_infeasibility: f64::NAN,
             factorizations: 0,
             restoration_iterations: 0,
+            mu_monotone_fallbacks: 0,
+            mu_free_iterations: 0,
             log: Vec::new(),
         };
         let (mut x_l, mut x_u, mut g_l, mut g_u) = (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
@@ -262,20 +263,9 @@ fn least_squares_multipliers(ip: &Internal, kkt: &mut KktSystem, it: &mut Iterat
     kkt.delta_w_last = saved;
 }
 
-/// The Newton direction at `it` (barrier parameter μ); `None` if the KKT system could not be
-/// factorised or solved reliably even with perturbation.
-#[allow(clippy::too_many_arguments)]
-fn direction(ip: &Internal, kkt: &mut KktSystem, it: &Iterate, gf: &[f64], jv: &[f64], hv: &[f64], mu: f64) -> Option<(Direction, f64)> {
+/// The right-hand side of the primal–dual system at barrier parameter μ, and ∇φ_μ.
+fn newton_rhs(ip: &Internal, it: &Iterate, gf: &[f64], jv: &[f64], mu: f64) -> (Vec<f64>, Vec<f64>) {
     let (nw, m) = (ip.lay.nw, ip.lay.m);
-    let mut sigma = vec![0.0; nw];
-    for j in 0..nw {
-        if ip.has_l[j] {
-            sigma[j] += it.zl[j] / (it.pt.w[j] - ip.lw[j]);
-        }
-        if ip.has_u[j] {
-            sigma[j] += it.zu[j] / (ip.uw[j] - it.pt.w[j]);
-        }
-    }
     let gphi = ip.barrier_grad(&it.pt.w, gf, mu);
     let aty = ip.at_mul(jv, &it.y);
     let mut rhs = vec![0.0; nw + m];
@@ -285,9 +275,62 @@ fn direction(ip: &Internal, kkt: &mut KktSystem, it: &Iterate, gf: &[f64], jv: &
     for i in 0..m {
         rhs[nw + i] = -it.pt.c[i];
     }
+    (rhs, gphi)
+}
+
+/// An oracle for μ (the adaptive strategy's free mode): called once the KKT matrix is
+/// factorised, with a function that solves the primal–dual system for a given μ; returns the
+/// μ for the step, or `None` if one of its solves failed.
+type MuOracleFn<'a> = dyn FnMut(&mut dyn FnMut(f64) -> Option<BoundStep>) -> Option<f64> + 'a;
+
+/// The Newton direction at `it` for barrier parameter μ, or for the μ the `oracle` chooses
+/// with the factorised matrix (the matrix does not depend on μ); returns the direction, δ_w
+/// and the μ used. `None` if the KKT system could not be factorised or solved reliably even
+/// with perturbation.
+#[allow(clippy::too_many_arguments)]
+fn direction(
+    ip: &Internal,
+    kkt: &mut KktSystem,
+    it: &Iterate,
+    gf: &[f64],
+    jv: &[f64],
+    hv: &[f64],
+    mu: f64,
+    mut oracle: Option<&mut MuOracleFn>,
+) -> Option<(Direction, f64, f64)> {
+    let nw = ip.lay.nw;
+    let mut sigma = vec![0.0; nw];
+    for j in 0..nw {
+        if ip.has_l[j] {
+            sigma[j] += it.zl[j] / (it.pt.w[j] - ip.lw[j]);
+        }
+        if ip.has_u[j] {
+            sigma[j] += it.zu[j] / (ip.uw[j] - it.pt.w[j]);
+        }
+    }
     // A solve that cannot be trusted (residual check) perturbs the matrix and tries again.
     for _ in 0..4 {
         let (delta_w, delta_c) = kkt.factor_with_correction(Some(hv), &sigma, jv, mu)?;
+        let mu = match oracle.as_deref_mut() {
+            None => mu,
+            Some(o) => {
+                let mut probe = |m: f64| -> Option<BoundStep> {
+                    let (rhs, _) = newton_rhs(ip, it, gf, jv, m);
+                    let sol = kkt.solve(&rhs, delta_c)?;
+                    let dw = sol[..nw].to_vec();
+                    let (dzl, dzu) = bound_multiplier_step(ip, it, &dw, m);
+                    Some(BoundStep { dw, dzl, dzu })
+                };
+                match o(&mut probe) {
+                    Some(m) => m,
+                    None => {
+                        kkt.force_perturbation = true;
+                        continue;
+                    }
+                }
+            }
+        };
+        let (rhs, gphi) = newton_rhs(ip, it, gf, jv, mu);
         let Some(sol) = kkt.solve(&rhs, delta_c) else {
             kkt.force_perturbation = true;
             continue;
@@ -296,9 +339,48 @@ fn direction(ip: &Internal, kkt: &mut KktSystem, it: &Iterate, gf: &[f64], jv: &
         let dy = sol[nw..].to_vec();
         let (dzl, dzu) = bound_multiplier_step(ip, it, &dw, mu);
         let slope = gphi.iter().zip(&dw).map(|(a, b)| a * b).sum();
-        return Some((Direction { dw, dy, dzl, dzu, rhs, delta_c, slope }, delta_w));
+        return Some((Direction { dw, dy, dzl, dzu, rhs, delta_c, slope }, delta_w, mu));
     }
     None
+}
+
+/// What the adaptive μ rule needs of the iterate: its [`Progress`], the number of bounds, and
+/// ‖dual‖₂², ‖c‖₂² (for the quality function).
+fn adaptive_progress(ip: &Internal, it: &Iterate, gf: &[f64], jv: &[f64], nlp_error: f64) -> (Progress, usize, f64, f64) {
+    let nw = ip.lay.nw;
+    let aty = ip.at_mul(jv, &it.y);
+    let (mut dual_sq, mut compl_sq, mut compl_sum, mut n_b) = (0.0, 0.0, 0.0, 0usize);
+    for j in 0..nw {
+        dual_sq += (gf[j] + aty[j] - it.zl[j] + it.zu[j]).powi(2);
+        if ip.has_l[j] {
+            let v = it.zl[j] * (it.pt.w[j] - ip.lw[j]);
+            compl_sq += v * v;
+            compl_sum += v;
+            n_b += 1;
+        }
+        if ip.has_u[j] {
+            let v = it.zu[j] * (ip.uw[j] - it.pt.w[j]);
+            compl_sq += v * v;
+            compl_sum += v;
+            n_b += 1;
+        }
+    }
+    let primal_sq: f64 = it.pt.c.iter().map(|c| c * c).sum();
+    let mut kkt = dual_sq / nw.max(1) as f64;
+    if ip.lay.m > 0 {
+        kkt += primal_sq / ip.lay.m as f64;
+    }
+    if n_b > 0 {
+        kkt += compl_sq / n_b as f64;
+    }
+    let progress = Progress {
+        kkt,
+        f: it.pt.f,
+        theta: norm_1(&it.pt.c),
+        nlp_error,
+        avg_compl: (n_b > 0).then(|| compl_sum / n_b as f64),
+    };
+    (progress, n_b, dual_sq, primal_sq)
 }
 
 /// Δz from Δw (the eliminated rows of the primal–dual system).
@@ -321,16 +403,7 @@ fn bound_multiplier_step(ip: &Internal, it: &Iterate, dw: &[f64], mu: f64) -> (V
 
 /// Largest step in z by the fraction-to-the-boundary rule.
 fn dual_step(it: &Iterate, dzl: &[f64], dzu: &[f64], tau: f64) -> f64 {
-    let mut a: f64 = 1.0;
-    for j in 0..dzl.len() {
-        if dzl[j] < 0.0 {
-            a = a.min(-tau * it.zl[j] / dzl[j]);
-        }
-        if dzu[j] < 0.0 {
-            a = a.min(-tau * it.zu[j] / dzu[j]);
-        }
-    }
-    a
+    barrier::dual_step(&it.zl, &it.zu, dzl, dzu, tau)
 }
 
 /// The watchdog's checkpoint (Ipopt `watchdog_shortened_iter_trigger`).
@@ -422,6 +495,8 @@ pub(crate) fn run(
         dual_infeasibility: f64::NAN,
         factorizations: 0,
         restoration_iterations: 0,
+        mu_monotone_fallbacks: 0,
+        mu_free_iterations: 0,
         log,
     };
     {
@@ -498,6 +573,11 @@ pub(crate) fn run(
     let mut shortened = 0usize;
     let mut watchdog: Option<Watchdog> = None;
     let mut watchdog_reverted = false;
+    let mut adaptive = (opt.mu_strategy == MuStrategy::Adaptive).then(|| AdaptiveMu::new(&opt.adaptive_mu));
+    // Adaptive strategy: whether the last step was negligible, whether μ came from the oracle.
+    let mut last_tiny = false;
+    let mut mu_free = false;
+    let mut free_iterations = 0usize;
     let status;
 
     loop {
@@ -505,14 +585,19 @@ pub(crate) fn run(
         let violation = ip.violation(&it.pt);
         if opt.print_level >= 1 {
             log.push(format!(
-                "{iter:4} f={:+.8e} inf_pr={:.2e} inf_du={:.2e} mu={:.1e} alpha={:.2e} dw={:.1e}{}",
+                "{iter:4} f={:+.8e} inf_pr={:.2e} inf_du={:.2e} mu={:.1e} alpha={:.2e} dw={:.1e}{}{}",
                 it.pt.f,
                 err.primal,
                 err.dual,
                 mu,
                 last_alpha,
                 last_delta_w,
-                if watchdog.is_some() { " w" } else { "" }
+                if watchdog.is_some() { " w" } else { "" },
+                match (&adaptive, mu_free) {
+                    (None, _) => "",
+                    (Some(_), true) => " free",
+                    (Some(_), false) => " mono",
+                }
             ));
         }
         let info = IterationInfo {
@@ -524,6 +609,7 @@ pub(crate) fn run(
             step: last_alpha,
             regularization: last_delta_w,
             restoration: false,
+            mu_free_mode: mu_free,
         };
         if let Some(s) = term.check(opt, &err, violation, scaling.obj) {
             status = s;
@@ -537,9 +623,31 @@ pub(crate) fn run(
             status = SolverStatus::MaxIterations;
             break;
         }
-        // Barrier update (frozen while the watchdog runs: its reference φ is at this μ).
+        // Barrier update (frozen while the watchdog runs: its reference φ is at this μ). The
+        // adaptive strategy's free mode leaves μ to the oracle below.
+        let mut free_mode: Option<(f64, f64, Progress, usize, f64, f64)> = None;
         if watchdog.is_none() {
-            let new_mu = barrier::monotone_update(mu, mu_min, |mu| opt_error(&ip, &it, &gf, &jv, mu).total);
+            let e_mu = |mu: f64| opt_error(&ip, &it, &gf, &jv, mu).total;
+            let new_mu = match adaptive.as_mut() {
+                None => barrier::monotone_update(mu, mu_min, e_mu),
+                Some(ad) => {
+                    let (progress, n_b, dual_sq, primal_sq) = adaptive_progress(&ip, &it, &gf, &jv, err.total);
+                    match ad.decide(&progress, last_tiny, mu, mu_min, e_mu) {
+                        Decision::Fixed { mu: new, reset } => {
+                            if reset {
+                                filter.clear();
+                                tau = TAU_MIN.max(1.0 - new);
+                            }
+                            mu_free = false;
+                            new
+                        }
+                        Decision::Free { tau, mu_max } => {
+                            free_mode = Some((tau, mu_max, progress, n_b, dual_sq, primal_sq));
+                            mu
+                        }
+                    }
+                }
+            };
             if new_mu != mu {
                 mu = new_mu;
                 tau = TAU_MIN.max(1.0 - mu);
@@ -554,7 +662,44 @@ pub(crate) fn run(
             status = SolverStatus::NumericalError;
             break;
         }
-        let Some((d, delta_w)) = direction(&ip, &mut kkt, &it, &gf, &jv, &hv, mu) else {
+        let found = match free_mode.as_ref() {
+            None => direction(&ip, &mut kkt, &it, &gf, &jv, &hv, mu, None),
+            Some(&(tau_free, mu_max, ref progress, n_b, dual_sq, primal_sq)) => {
+                let ad = adaptive.as_ref().expect("free mode is adaptive");
+                let (kind, (s_min, s_max), steps) = (ad.oracle(), ad.sigma_range(), ad.max_section_steps());
+                let avg = progress.avg_compl.expect("free mode has bounds");
+                let (w, zl, zu) = (&it.pt.w, &it.zl, &it.zu);
+                let ipr = &ip;
+                let mut oracle = |solve: &mut dyn FnMut(f64) -> Option<BoundStep>| -> Option<f64> {
+                    let aff = solve(0.0)?;
+                    let raw = match kind {
+                        MuOracle::Probing => barrier::probing_mu(ipr, w, zl, zu, &aff, avg, n_b, s_max),
+                        MuOracle::QualityFunction => {
+                            let at_avg = solve(avg)?;
+                            let diff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x - y).collect::<Vec<f64>>();
+                            let cen = BoundStep {
+                                dw: diff(&at_avg.dw, &aff.dw),
+                                dzl: diff(&at_avg.dzl, &aff.dzl),
+                                dzu: diff(&at_avg.dzu, &aff.dzu),
+                            };
+                            let range = (s_min.max(mu_min / avg), s_max.min(mu_max / avg));
+                            barrier::quality_function_mu(ipr, w, zl, zu, &aff, &cen, tau_free, dual_sq, primal_sq, avg, n_b, range, steps)
+                        }
+                    };
+                    Some(if raw.is_finite() { raw.clamp(mu_min, mu_max) } else { mu_min.max(mu.min(mu_max)) })
+                };
+                let found = direction(&ip, &mut kkt, &it, &gf, &jv, &hv, mu, Some(&mut oracle));
+                if let Some((_, _, new_mu)) = found.as_ref() {
+                    mu = *new_mu;
+                    tau = tau_free;
+                    filter.clear();
+                    mu_free = true;
+                    free_iterations += 1;
+                }
+                found
+            }
+        };
+        let Some((d, delta_w, _)) = found else {
             status = SolverStatus::NumericalError;
             break;
         };
@@ -637,7 +782,8 @@ pub(crate) fn run(
             continue;
         }
 
-        let accepted = if tiny_step(&it.pt.w, &d.dw) {
+        last_tiny = tiny_step(&it.pt.w, &d.dw);
+        let accepted = if last_tiny {
             let wt: Vec<f64> = it.pt.w.iter().zip(&d.dw).map(|(a, b)| a + alpha_max * b).collect();
             ip.eval(&wt).map(|pt| super::linesearch::Accepted { pt, alpha: alpha_max, f_type: true, soc: None })
         } else {
@@ -742,6 +888,8 @@ pub(crate) fn run(
         dual_infeasibility: dual_inf,
         factorizations: kkt.factorizations,
         restoration_iterations: resto_iters,
+        mu_monotone_fallbacks: adaptive.as_ref().map(|a| a.fallbacks).unwrap_or(0),
+        mu_free_iterations: free_iterations,
         log,
     }
 }

@@ -41,7 +41,9 @@ mod restoration;
 mod scaling;
 
 pub use ipm::NlpSolver;
-pub use options::{IterationInfo, Solution, SolverOptions, SolverStatus, WarmStart};
+pub use options::{
+    AdaptiveMuOptions, IterationInfo, MuGlobalization, MuOracle, MuStrategy, Solution, SolverOptions, SolverStatus, WarmStart,
+};
 
 /// A smooth nonlinear program (see the module docs for the mathematical form).
 ///

@@ -61,6 +61,93 @@ pub struct SolverOptions {
     /// point where the watchdog started; 0 disables it. Defaults 10 and 3.
     pub watchdog_trigger: usize,
     pub watchdog_trial_iterations: usize,
+    /// How the barrier parameter μ is updated (Ipopt `mu_strategy`). Default
+    /// [`MuStrategy::Monotone`].
+    pub mu_strategy: MuStrategy,
+    /// Settings of [`MuStrategy::Adaptive`] (ignored by the monotone rule).
+    pub adaptive_mu: AdaptiveMuOptions,
+}
+
+/// The barrier-parameter update (Ipopt `mu_strategy`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MuStrategy {
+    /// Fiacco–McCormick: μ is decreased when the barrier subproblem is solved to κ_ε μ
+    /// (Wächter & Biegler 2006 §2.1, Eq. 7).
+    Monotone,
+    /// A new μ at every iteration from an oracle ([`AdaptiveMuOptions::oracle`]), with a
+    /// globalisation that falls back to the monotone rule when the iterates stop making
+    /// progress and returns to the oracle when they do again (Nocedal, Wächter & Waltz 2009,
+    /// SIAM J. Optim. 19(4):1674–1693).
+    Adaptive,
+}
+
+/// The oracle that proposes μ in the adaptive strategy's free mode (Ipopt `mu_oracle`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MuOracle {
+    /// Mehrotra's probing heuristic: σ = (μ_aff / μ_avg)³ from the affine-scaling step
+    /// (μ = 0) and its fraction-to-the-boundary step lengths; μ = σ μ_avg.
+    Probing,
+    /// Minimise a linear model of the KKT error of the step with centring parameter σ,
+    /// d(σ) = d_aff + σ d_cen, over σ ∈ [σ_min, σ_max] by golden section (Nocedal, Wächter &
+    /// Waltz 2009 §4).
+    QualityFunction,
+}
+
+/// When the adaptive strategy leaves the free mode (Ipopt `adaptive_mu_globalization`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MuGlobalization {
+    /// The primal–dual KKT error (2-norm squared, per component) must fall below
+    /// `kkt_error_reduction` × one of the last `kkt_error_iterations` values the free mode
+    /// accepted (Ipopt `kkt-error`).
+    KktError,
+    /// The pair (f, θ) must be acceptable to a filter of the points the free mode accepted,
+    /// with a margin of 1e-5 · min(1, optimality error) (Ipopt `obj-constr-filter`).
+    ObjConstrFilter,
+    /// No fallback (Ipopt `never-monotone-mode`): not globally convergent.
+    Never,
+}
+
+/// Settings of [`MuStrategy::Adaptive`]; names after Ipopt's options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AdaptiveMuOptions {
+    /// Ipopt `mu_oracle`. Default [`MuOracle::QualityFunction`] (Ipopt's).
+    pub oracle: MuOracle,
+    /// Ipopt `adaptive_mu_globalization`. Default [`MuGlobalization::KktError`].
+    pub globalization: MuGlobalization,
+    /// μ_max = this × the average complementarity at the first update (Ipopt `mu_max_fact`,
+    /// 1e3) unless `mu_max` is given, which replaces it (Ipopt `mu_max`, used only when set).
+    pub mu_max_fact: f64,
+    pub mu_max: Option<f64>,
+    /// Range of the centring parameter σ (Ipopt `sigma_max` 100, `sigma_min` 1e-6).
+    pub sigma_max: f64,
+    pub sigma_min: f64,
+    /// Ipopt `adaptive_mu_kkterror_red_iters` (4) and `adaptive_mu_kkterror_red_fact`
+    /// (0.9999).
+    pub kkt_error_iterations: usize,
+    pub kkt_error_reduction: f64,
+    /// On entering the monotone mode μ = this × the average complementarity (Ipopt
+    /// `adaptive_mu_monotone_init_factor`, 0.8).
+    pub monotone_init_factor: f64,
+    /// Golden-section steps of the quality-function oracle (Ipopt
+    /// `quality_function_max_section_steps`, 8).
+    pub max_section_steps: usize,
+}
+
+impl Default for AdaptiveMuOptions {
+    fn default() -> Self {
+        AdaptiveMuOptions {
+            oracle: MuOracle::QualityFunction,
+            globalization: MuGlobalization::KktError,
+            mu_max_fact: 1e3,
+            mu_max: None,
+            sigma_max: 100.0,
+            sigma_min: 1e-6,
+            kkt_error_iterations: 4,
+            kkt_error_reduction: 0.9999,
+            monotone_init_factor: 0.8,
+            max_section_steps: 8,
+        }
+    }
 }
 
 impl Default for SolverOptions {
@@ -90,6 +177,8 @@ impl Default for SolverOptions {
             compl_tolerance: 1e-4,
             watchdog_trigger: 10,
             watchdog_trial_iterations: 3,
+            mu_strategy: MuStrategy::Monotone,
+            adaptive_mu: AdaptiveMuOptions::default(),
         }
     }
 }
@@ -118,6 +207,27 @@ impl SolverOptions {
         InputError::check_range("acceptable_dual_tolerance", self.acceptable_dual_tolerance, 1e-14, 1e20, "")?;
         InputError::check_range("dual_tolerance", self.dual_tolerance, 1e-14, 1e20, "")?;
         InputError::check_range("compl_tolerance", self.compl_tolerance, 1e-14, 1e10, "")?;
+        let a = &self.adaptive_mu;
+        InputError::check_range("adaptive_mu.mu_max_fact", a.mu_max_fact, 1e-6, 1e12, "")?;
+        if let Some(v) = a.mu_max {
+            InputError::check_range("adaptive_mu.mu_max", v, 1e-10, 1e20, "")?;
+        }
+        InputError::check_range("adaptive_mu.sigma_max", a.sigma_max, 1.0, 1e6, "")?;
+        InputError::check_range("adaptive_mu.sigma_min", a.sigma_min, 1e-12, 1.0, "")?;
+        InputError::check_range("adaptive_mu.kkt_error_reduction", a.kkt_error_reduction, 1e-6, 1.0, "")?;
+        InputError::check_range("adaptive_mu.monotone_init_factor", a.monotone_init_factor, 1e-6, 1e3, "")?;
+        if a.kkt_error_iterations == 0 || a.kkt_error_iterations > 100 {
+            return Err(InputError::new(
+                "adaptive_mu.kkt_error_iterations",
+                format!("must be between 1 and 100, got {}", a.kkt_error_iterations),
+            ));
+        }
+        if a.max_section_steps > 100 {
+            return Err(InputError::new(
+                "adaptive_mu.max_section_steps",
+                format!("must be between 0 and 100, got {}", a.max_section_steps),
+            ));
+        }
         if self.max_refinement_steps > 100 {
             return Err(InputError::new(
                 "max_refinement_steps",
@@ -180,6 +290,11 @@ pub struct Solution {
     pub factorizations: usize,
     /// Iterations spent in the feasibility-restoration phase (included in `iterations`).
     pub restoration_iterations: usize,
+    /// How often the adaptive μ strategy fell back from its oracle to the monotone rule (its
+    /// globalisation found too little progress); 0 under [`MuStrategy::Monotone`].
+    pub mu_monotone_fallbacks: usize,
+    /// Iterations whose μ the adaptive strategy's oracle chose.
+    pub mu_free_iterations: usize,
     /// One line per iteration when `print_level ≥ 1`.
     pub log: Vec<String>,
 }
@@ -224,6 +339,9 @@ pub struct IterationInfo {
     /// `dual_infeasibility` are those of the restoration problem, `constraint_violation` that
     /// of its constraints c(x) − p + n = 0).
     pub restoration: bool,
+    /// True when `mu` was chosen by the adaptive strategy's oracle (its free mode); false
+    /// under the monotone rule, including the adaptive strategy's monotone fallback.
+    pub mu_free_mode: bool,
 }
 
 #[cfg(test)]

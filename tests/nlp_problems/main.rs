@@ -5,6 +5,7 @@
 //! against central differences.
 
 mod ad;
+mod adaptive;
 mod hs;
 
 use ad::{Ad, NV};
