@@ -311,6 +311,9 @@ fn direction(
     // A solve that cannot be trusted (residual check) perturbs the matrix and tries again.
     for _ in 0..4 {
         let (delta_w, delta_c) = kkt.factor_with_correction(Some(hv), &sigma, jv, mu)?;
+        // The oracle's solves, by μ: the system is affine in μ, so two of them give the step
+        // for any μ without another solve.
+        let mut probes: Vec<(f64, Vec<f64>)> = Vec::new();
         let mu = match oracle.as_deref_mut() {
             None => mu,
             Some(o) => {
@@ -319,6 +322,7 @@ fn direction(
                     let sol = kkt.solve(&rhs, delta_c)?;
                     let dw = sol[..nw].to_vec();
                     let (dzl, dzu) = bound_multiplier_step(ip, it, &dw, m);
+                    probes.push((m, sol));
                     Some(BoundStep { dw, dzl, dzu })
                 };
                 match o(&mut probe) {
@@ -331,9 +335,18 @@ fn direction(
             }
         };
         let (rhs, gphi) = newton_rhs(ip, it, gf, jv, mu);
-        let Some(sol) = kkt.solve(&rhs, delta_c) else {
-            kkt.force_perturbation = true;
-            continue;
+        let sol = match probes.as_slice() {
+            [(ma, sa), (mb, sb), ..] if ma != mb => {
+                let t = (mu - ma) / (mb - ma);
+                sa.iter().zip(sb).map(|(a, b)| a + t * (b - a)).collect()
+            }
+            _ => match kkt.solve(&rhs, delta_c) {
+                Some(sol) => sol,
+                None => {
+                    kkt.force_perturbation = true;
+                    continue;
+                }
+            },
         };
         let dw = sol[..nw].to_vec();
         let dy = sol[nw..].to_vec();

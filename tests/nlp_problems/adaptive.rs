@@ -20,6 +20,9 @@ struct Case {
     problem: Box<dyn NlpProblem>,
     tolerance: f64,
     accept: Box<dyn Fn(&Solution) -> Result<(), String>>,
+    /// Whether every variant must reach the same objective (not HS013: its answer is known
+    /// only to the cube root of the final violation).
+    same_objective: bool,
 }
 
 /// An owned `Dense` (the set's cases outlive the `Hs` they are built from).
@@ -65,6 +68,7 @@ fn hs_case(name: String, hs: hs::Hs, scale: f64, dup: Option<Vec<usize>>) -> Cas
         problem: Box::new(owned),
         tolerance: 1e-8,
         accept: Box::new(move |s| check(&reference, s, scale)),
+        same_objective: true,
     }
 }
 
@@ -95,6 +99,7 @@ fn problem_set() -> Vec<Case> {
                         && (s.objective - 1.0).abs() <= 2.1 * s.constraint_violation.cbrt() + 1e-6;
                     ok.then_some(()).ok_or_else(|| format!("HS013: {:?}, f = {}", s.status, s.objective))
                 }),
+                same_objective: false,
             });
         } else {
             cases.push(hs_case(name, hs, 1.0, None));
@@ -130,6 +135,7 @@ fn problem_set() -> Vec<Case> {
             }
             Ok(())
         }),
+        same_objective: true,
     });
     cases.push(Case {
         name: "bvp 6001".into(),
@@ -145,6 +151,7 @@ fn problem_set() -> Vec<Case> {
             });
             bad.map_or(Ok(()), |i| Err(format!("bvp: node {i} {}", s.x[i])))
         }),
+        same_objective: true,
     });
     cases.push(Case {
         name: "obstacle 6001".into(),
@@ -163,6 +170,7 @@ fn problem_set() -> Vec<Case> {
             });
             bad.map_or(Ok(()), |i| Err(format!("obstacle: node {i} {}", s.x[i])))
         }),
+        same_objective: true,
     });
     let infeasible_case = |hs: hs::Hs, lo: f64, hi: f64| {
         let m = hs.kinds.len();
@@ -175,6 +183,7 @@ fn problem_set() -> Vec<Case> {
                     .then_some(())
                     .ok_or_else(|| format!("{:?}, violation {}", s.status, s.constraint_violation))
             }),
+            same_objective: false,
         }
     };
     // Least violation 3 − √2 ≈ 1.586 (the other test: within (0.5, 3)); x² = −1: 1.
@@ -214,7 +223,8 @@ fn run(case: &Case, options: &SolverOptions) -> (Solution, Vec<(f64, bool)>) {
 }
 
 /// Iterations of every case with the monotone rule and the adaptive variants; returns, per
-/// variant, the failures.
+/// variant, the failures (not at the case's answer, or, where the first variant is, at another
+/// objective than the first variant's: relative 1e-6).
 fn compare(variants: &[(&str, SolverOptions)]) -> Vec<Vec<String>> {
     // NLP_CASE=name: only that case (with NLP_LOG, its iteration logs).
     let only = std::env::var("NLP_CASE").ok();
@@ -228,10 +238,20 @@ fn compare(variants: &[(&str, SolverOptions)]) -> Vec<Vec<String>> {
     eprintln!("{header}   (iterations; * = not solved to its answer; f = monotone fallbacks)");
     for case in &cases {
         let mut line = format!("{:24}", case.name);
+        let mut first: Option<f64> = None;
         for (k, (vname, o)) in variants.iter().enumerate() {
             let (s, _) = run(case, o);
             totals[k] += s.iterations;
-            let ok = (case.accept)(&s);
+            let mut ok = (case.accept)(&s);
+            if ok.is_ok() && case.same_objective {
+                match first {
+                    None if k == 0 => first = Some(s.objective),
+                    Some(f0) if (s.objective - f0).abs() > 1e-6 * f0.abs().max(1.0) => {
+                        ok = Err(format!("f = {} vs {f0} of {}", s.objective, variants[0].0));
+                    }
+                    _ => {}
+                }
+            }
             let mark = if ok.is_ok() { " " } else { "*" };
             let fb = if s.mu_monotone_fallbacks > 0 { format!("f{}", s.mu_monotone_fallbacks) } else { String::new() };
             line += &format!(" {:>10}{mark}{fb:>3}", s.iterations);
@@ -273,8 +293,120 @@ fn adaptive_variants() {
         ("qf/filter", adaptive(MuOracle::QualityFunction, MuGlobalization::ObjConstrFilter)),
         ("probing/kkt", adaptive(MuOracle::Probing, MuGlobalization::KktError)),
         ("probing/filter", adaptive(MuOracle::Probing, MuGlobalization::ObjConstrFilter)),
+        ("qf/never", adaptive(MuOracle::QualityFunction, MuGlobalization::Never)),
+        ("probing/never", adaptive(MuOracle::Probing, MuGlobalization::Never)),
     ];
     for (k, f) in compare(&variants).iter().enumerate() {
         eprintln!("{}: {} failures {:?}", variants[k].0, f.len(), f);
     }
+}
+
+/// Stress starts of every HS problem (x₀ scaled and shifted, as `scan_for_restorations`), each
+/// variant: how many end at a published optimum, how many `Solved` elsewhere or not solved,
+/// total iterations (`cargo test --test nlp_problems adaptive_stress_starts -- --ignored
+/// --nocapture`).
+#[test]
+#[ignore]
+fn adaptive_stress_starts() {
+    let variants = [
+        ("monotone", SolverOptions::default()),
+        ("qf/kkt", adaptive(MuOracle::QualityFunction, MuGlobalization::KktError)),
+        ("qf/filter", adaptive(MuOracle::QualityFunction, MuGlobalization::ObjConstrFilter)),
+        ("qf/never", adaptive(MuOracle::QualityFunction, MuGlobalization::Never)),
+        ("probing/kkt", adaptive(MuOracle::Probing, MuGlobalization::KktError)),
+        ("probing/never", adaptive(MuOracle::Probing, MuGlobalization::Never)),
+    ];
+    let starts = [(10.0, 0.0), (1.0, 3.0), (1.0, -3.0), (-1.0, 0.0), (3.0, 1.0)];
+    for (vname, o) in &variants {
+        let (mut at_optimum, mut elsewhere, mut unsolved, mut iterations, mut fallbacks) = (0, 0, Vec::new(), 0, 0);
+        for hs in hs::all() {
+            for (k, shift) in starts {
+                let mut h = find(hs.name);
+                h.x0 = h.x0.iter().map(|v| k * v + shift).collect();
+                let case = hs_case(format!("{} x0×{k}+{shift}", hs.name), h, 1.0, None);
+                let (s, _) = run(&case, o);
+                iterations += s.iterations;
+                fallbacks += s.mu_monotone_fallbacks;
+                if (case.accept)(&s).is_ok() {
+                    at_optimum += 1;
+                } else if matches!(s.status, SolverStatus::Solved | SolverStatus::Acceptable) {
+                    elsewhere += 1;
+                } else {
+                    unsolved.push(format!("{} {:?}/{}", case.name, s.status, s.iterations));
+                }
+            }
+        }
+        eprintln!(
+            "{vname:14} at a published optimum {at_optimum:3}, converged elsewhere {elsewhere:3}, not converged {:3}, iterations {iterations:5}, fallbacks {fallbacks:3}  {unsolved:?}",
+            unsolved.len()
+        );
+    }
+}
+
+#[test]
+fn adaptive_mu_solves_hs071_to_the_monotone_answer_with_either_oracle() {
+    use hipspine::nlp::problems::Hs071;
+    let mut solver = NlpSolver::new(SolverOptions::default()).unwrap();
+    let reference = solver.solve(&Hs071);
+    assert_eq!(reference.status, SolverStatus::Solved);
+    assert_eq!((reference.mu_free_iterations, reference.mu_monotone_fallbacks), (0, 0));
+    for oracle in [MuOracle::QualityFunction, MuOracle::Probing] {
+        let mut solver = NlpSolver::new(adaptive(oracle, MuGlobalization::KktError)).unwrap();
+        let s = solver.solve(&Hs071);
+        eprintln!("HS071 {oracle:?}: {} iterations (monotone {})", s.iterations, reference.iterations);
+        assert_eq!(s.status, SolverStatus::Solved, "{oracle:?}");
+        assert!((s.objective - 17.0140173).abs() < 1e-6, "{}", s.objective);
+        assert!((s.objective - reference.objective).abs() < 1e-9 * reference.objective, "{} vs {}", s.objective, reference.objective);
+        for (a, b) in s.x.iter().zip(&reference.x) {
+            assert!((a - b).abs() < 1e-6, "{:?} vs {:?}", s.x, reference.x);
+        }
+        for (a, b) in s.lambda.iter().zip(&reference.lambda) {
+            assert!((a - b).abs() < 1e-5 * b.abs().max(1.0), "{:?} vs {:?}", s.lambda, reference.lambda);
+        }
+        // The oracle chose μ in every iteration but the first (the start's μ_init).
+        assert_eq!(s.mu_free_iterations, s.iterations, "{oracle:?}");
+        assert!(s.iterations <= 12, "{} iterations", s.iterations);
+    }
+}
+
+#[test]
+fn the_monotone_fallback_takes_over_when_the_kkt_error_stalls_and_hands_back() {
+    // HS013 has no KKT point at its solution (the constraint qualification fails, multipliers
+    // grow without bound along the cusp): in the free mode the KKT error stops falling, the
+    // globalisation (KKT error ≤ 0.9999 × one of the last four free-mode values) fails, the
+    // iteration continues with the monotone rule from μ = 0.8 × the average complementarity,
+    // and the free mode resumes once the error has fallen below the references again.
+    let hs = find("HS013");
+    let m = hs.kinds.len();
+    let case = hs_case("HS013".into(), hs, 1.0, Some((0..m).collect()));
+    let (s, trace) = run(&case, &adaptive(MuOracle::QualityFunction, MuGlobalization::KktError));
+    eprintln!("HS013 adaptive: {:?} after {} iterations, {} fallbacks, {} free", s.status, s.iterations, s.mu_monotone_fallbacks, s.mu_free_iterations);
+    assert!(s.mu_monotone_fallbacks >= 1);
+    // Free, then monotone (μ constant while the barrier problem is not solved), then free again.
+    let first_free = trace.iter().position(|t| t.1).expect("a free iteration");
+    let fallback = first_free + trace[first_free..].iter().position(|t| !t.1).expect("a fallback");
+    let back = fallback + trace[fallback..].iter().position(|t| t.1).expect("a return to the free mode");
+    assert!(back > fallback + 1, "{trace:?}");
+    assert!(trace[fallback..back].windows(2).all(|w| w[1].0 <= w[0].0), "μ rose in the monotone mode: {trace:?}");
+    // The hook sees every iterate but the last (the solve ends before reporting it).
+    let free_seen = trace.iter().filter(|t| t.1).count();
+    assert!(s.mu_free_iterations == free_seen || s.mu_free_iterations == free_seen + 1, "{} vs {free_seen}", s.mu_free_iterations);
+    // The answer of the monotone rule's test: at the cusp, within the violation's cube root.
+    assert!(matches!(s.status, SolverStatus::Solved | SolverStatus::Acceptable), "{:?}", s.status);
+    let cusp = s.constraint_violation.cbrt();
+    assert!(s.constraint_violation <= 1e-6 && (s.objective - 1.0).abs() <= 2.1 * cusp + 1e-6, "f = {}", s.objective);
+    assert!(s.iterations <= 100, "{} iterations", s.iterations);
+    // Without the globalisation the oracle keeps μ in every iteration.
+    let (never, _) = run(&case, &adaptive(MuOracle::QualityFunction, MuGlobalization::Never));
+    assert_eq!((never.mu_monotone_fallbacks, never.mu_free_iterations), (0, never.iterations));
+}
+
+#[test]
+fn bad_adaptive_options_name_their_field() {
+    let bad = |a: AdaptiveMuOptions| NlpSolver::new(SolverOptions { mu_strategy: MuStrategy::Adaptive, adaptive_mu: a, ..Default::default() }).err().map(|e| e.field);
+    assert_eq!(bad(AdaptiveMuOptions { sigma_max: 0.5, ..Default::default() }).as_deref(), Some("adaptive_mu.sigma_max"));
+    assert_eq!(bad(AdaptiveMuOptions { kkt_error_iterations: 0, ..Default::default() }).as_deref(), Some("adaptive_mu.kkt_error_iterations"));
+    assert_eq!(bad(AdaptiveMuOptions { mu_max: Some(f64::NAN), ..Default::default() }).as_deref(), Some("adaptive_mu.mu_max"));
+    assert_eq!(bad(AdaptiveMuOptions { kkt_error_reduction: 1.5, ..Default::default() }).as_deref(), Some("adaptive_mu.kkt_error_reduction"));
+    assert!(bad(AdaptiveMuOptions::default()).is_none());
 }

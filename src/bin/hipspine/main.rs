@@ -60,6 +60,8 @@ MODEL_OPTIONS
                                        transcription (default: the sit-to-stand's)
                        --curvature-threshold X  gn-constraints: rows with |multiplier| ≤
                                        X·2σT·w_p add no curvature (default 1e-3)
+                       --mu monotone|adaptive|adaptive-probing  the NLP's barrier update
+                                       (default: the sit-to-stand's, monotone)
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

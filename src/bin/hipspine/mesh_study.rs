@@ -8,7 +8,7 @@ use crate::implant_args::implant_from_args;
 use crate::scenario_args::settings_from_args;
 use hipspine::collocation::{HessianMode, OcpProblem};
 use hipspine::error::InputError;
-use hipspine::nlp::SolverOptions;
+use hipspine::nlp::{AdaptiveMuOptions, MuOracle, MuStrategy, SolverOptions};
 use hipspine::planner::schema::InputSchema;
 use hipspine::sts::{
     build_problem, sts_nlp_options, Scenario, SitToStand, StsFunctions, StsSettings, SCENARIO_NAMES,
@@ -51,10 +51,13 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
-/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X]`.
+/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X]
+/// [--mu monotone|adaptive|adaptive-probing]`.
 /// `--direct`: one cold NLP run per solve (no stall detector, continuation or polish,
 /// `SitToStand::solve_direct`); `--nlp defaults`: the solver's default line search instead of
-/// `sts::sts_nlp_options`; `--log DIR`: the iteration log of every solve that does not converge.
+/// `sts::sts_nlp_options`; `--log DIR`: the iteration log of every solve that does not converge;
+/// `--mu`: the barrier update on top of those options (`SolverOptions::mu_strategy`; adaptive
+/// with the quality-function oracle, or with Mehrotra probing).
 pub fn run(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json", "table10", "direct"])?;
     let schema = InputSchema::current();
@@ -65,6 +68,17 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         None | Some("sts") => false,
         Some("defaults") => true,
         Some(o) => return Err(format!("`--nlp`: unknown value `{o}`, expected sts (sts::sts_nlp_options) or defaults (SolverOptions::default())")),
+    };
+    let mu_choice: Option<(MuStrategy, MuOracle)> = match args.string("mu").as_deref() {
+        None => None,
+        Some("monotone") => Some((MuStrategy::Monotone, MuOracle::QualityFunction)),
+        Some("adaptive") => Some((MuStrategy::Adaptive, MuOracle::QualityFunction)),
+        Some("adaptive-probing") => Some((MuStrategy::Adaptive, MuOracle::Probing)),
+        Some(o) => {
+            return Err(format!(
+                "`--mu`: unknown value `{o}`, expected monotone, adaptive (quality function) or adaptive-probing"
+            ))
+        }
     };
     let log_dir = args.string("log");
     // None: the Hessian `build_problem` chooses (sts::sts_options).
@@ -159,16 +173,28 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     }
                     Ok(p)
                 };
-                let sol = if direct || nlp_defaults || custom_hessian || log_dir.is_some() {
+                let sol = if direct
+                    || nlp_defaults
+                    || custom_hessian
+                    || log_dir.is_some()
+                    || mu_choice.is_some()
+                {
                     let base = if nlp_defaults {
                         SolverOptions::default()
                     } else {
                         sts_nlp_options(&s)
                     };
-                    let o = SolverOptions {
+                    let mut o = SolverOptions {
                         print_level: u8::from(log_dir.is_some()),
                         ..base
                     };
+                    if let Some((strategy, oracle)) = mu_choice {
+                        o.mu_strategy = strategy;
+                        o.adaptive_mu = AdaptiveMuOptions {
+                            oracle,
+                            ..o.adaptive_mu
+                        };
+                    }
                     if direct && !custom_hessian {
                         sts.solve_direct(&sc, &s, Some(o))
                             .map_err(|e| e.to_string())?
