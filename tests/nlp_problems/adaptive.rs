@@ -332,7 +332,7 @@ fn adaptive_stress_starts() {
                 } else if matches!(s.status, SolverStatus::Solved | SolverStatus::Acceptable) {
                     elsewhere += 1;
                 } else {
-                    unsolved.push(format!("{} {:?}/{}", case.name, s.status, s.iterations));
+                    unsolved.push(format!("{} {:?}/{} at x = {:.3?}, violation {:.2e}", case.name, s.status, s.iterations, s.x, s.constraint_violation));
                 }
             }
         }

@@ -62,6 +62,7 @@ MODEL_OPTIONS
                                        X·2σT·w_p add no curvature (default 1e-3)
                        --mu monotone|adaptive|adaptive-probing  the NLP's barrier update
                                        (default: the sit-to-stand's, monotone)
+                       --nlp-tolerance X  the NLP tolerance (default the settings' 5e-5)
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

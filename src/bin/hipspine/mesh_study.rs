@@ -52,12 +52,14 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
 /// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X]
-/// [--mu monotone|adaptive|adaptive-probing]`.
+/// [--mu monotone|adaptive|adaptive-probing] [--nlp-tolerance X]`.
 /// `--direct`: one cold NLP run per solve (no stall detector, continuation or polish,
 /// `SitToStand::solve_direct`); `--nlp defaults`: the solver's default line search instead of
 /// `sts::sts_nlp_options`; `--log DIR`: the iteration log of every solve that does not converge;
 /// `--mu`: the barrier update on top of those options (`SolverOptions::mu_strategy`; adaptive
-/// with the quality-function oracle, or with Mehrotra probing).
+/// with the quality-function oracle, or with Mehrotra probing); `--nlp-tolerance`: the NLP
+/// tolerance instead of the settings' (5e-5), to tell different local optima from answers
+/// that differ within the tolerance.
 pub fn run(raw: &[String]) -> Result<(), String> {
     let args = Args::parse(raw, &["json", "table10", "direct"])?;
     let schema = InputSchema::current();
@@ -140,6 +142,15 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let mut settings = settings_from_args(&args, &schema)?;
     settings.max_iterations =
         args.integer("max-iterations", settings.max_iterations, 1, 100_000)?;
+    if let Some(v) = args.string("nlp-tolerance") {
+        settings.tolerance = v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| (1e-12..=1e-2).contains(x))
+            .ok_or_else(|| {
+                format!("`--nlp-tolerance`: `{v}` is not a number between 1e-12 and 1e-2")
+            })?;
+    }
     args.finish()?;
     let mut rows = Vec::new();
     let mut sts = SitToStand::new();
