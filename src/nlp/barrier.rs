@@ -185,6 +185,7 @@ pub(crate) fn dual_step(zl: &[f64], zu: &[f64], dzl: &[f64], dzu: &[f64], tau: f
 /// Mehrotra's probing (Nocedal, Wächter & Waltz 2009 §3; Ipopt `mu_oracle = probing`): the
 /// affine-scaling step's step lengths to the boundary (τ = 1) give μ_aff, the average
 /// complementarity after it; σ = min(σ_max, (μ_aff/μ_avg)³) and μ = σ μ_avg.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn probing_mu(ip: &Internal, w: &[f64], zl: &[f64], zu: &[f64], aff: &BoundStep, avg: f64, n_b: usize, sigma_max: f64) -> f64 {
     let ap = ip.max_step(w, &aff.dw, 1.0);
     let ad = dual_step(zl, zu, &aff.dzl, &aff.dzu, 1.0);

@@ -14,12 +14,15 @@ fn adaptive(oracle: MuOracle, globalization: MuGlobalization) -> SolverOptions {
     }
 }
 
+/// A case's acceptance test.
+type Accept = Box<dyn Fn(&Solution) -> Result<(), String>>;
+
 /// One case of the set: a problem, options beyond the strategy, and its acceptance test.
 struct Case {
     name: String,
     problem: Box<dyn NlpProblem>,
     tolerance: f64,
-    accept: Box<dyn Fn(&Solution) -> Result<(), String>>,
+    accept: Accept,
     /// Whether every variant must reach the same objective (not HS013: its answer is known
     /// only to the cube root of the final violation).
     same_objective: bool,
