@@ -511,16 +511,20 @@ impl NlpProblem for Hs071Radius {
 
 #[test]
 fn warm_start_after_a_small_change_takes_few_iterations() {
-    let mut solver = NlpSolver::new(SolverOptions::default()).unwrap();
-    let base = solver.solve(&Hs071Radius { inner: hs071(), radius_sq: 40.0 });
-    assert_eq!(base.status, SolverStatus::Solved);
-    let perturbed = Hs071Radius { inner: hs071(), radius_sq: 40.4 };
-    let cold = solver.solve(&perturbed);
-    let warm = solver.solve_warm(&perturbed, &base.warm_start());
-    assert_eq!(cold.status, SolverStatus::Solved);
-    assert_eq!(warm.status, SolverStatus::Solved, "{warm:?}");
-    assert!((warm.objective - cold.objective).abs() < 1e-7 * cold.objective.abs());
-    assert!(warm.iterations <= 5 && warm.iterations * 2 <= cold.iterations, "warm {} vs cold {}", warm.iterations, cold.iterations);
+    // With either barrier update (the adaptive one's oracle chooses the warm start's μ too).
+    for mu_strategy in [hipspine::nlp::MuStrategy::Monotone, hipspine::nlp::MuStrategy::Adaptive] {
+        let mut solver = NlpSolver::new(SolverOptions { mu_strategy, ..Default::default() }).unwrap();
+        let base = solver.solve(&Hs071Radius { inner: hs071(), radius_sq: 40.0 });
+        assert_eq!(base.status, SolverStatus::Solved);
+        let perturbed = Hs071Radius { inner: hs071(), radius_sq: 40.4 };
+        let cold = solver.solve(&perturbed);
+        let warm = solver.solve_warm(&perturbed, &base.warm_start());
+        eprintln!("{mu_strategy:?}: cold {} warm {} iterations", cold.iterations, warm.iterations);
+        assert_eq!(cold.status, SolverStatus::Solved);
+        assert_eq!(warm.status, SolverStatus::Solved, "{warm:?}");
+        assert!((warm.objective - cold.objective).abs() < 1e-7 * cold.objective.abs());
+        assert!(warm.iterations <= 5 && warm.iterations * 2 <= cold.iterations, "warm {} vs cold {}", warm.iterations, cold.iterations);
+    }
 }
 
 #[test]
