@@ -228,7 +228,7 @@ fn run(case: &Case, options: &SolverOptions) -> (Solution, Vec<(f64, bool)>) {
 /// Iterations of every case with the monotone rule and the adaptive variants; returns, per
 /// variant, the failures (not at the case's answer, or, where the first variant is, at another
 /// objective than the first variant's: relative 1e-6).
-fn compare(variants: &[(&str, SolverOptions)]) -> Vec<Vec<String>> {
+fn compare(variants: &[(&str, SolverOptions)]) -> (Vec<Vec<String>>, Vec<usize>) {
     // NLP_CASE=name: only that case (with NLP_LOG, its iteration logs).
     let only = std::env::var("NLP_CASE").ok();
     let cases: Vec<Case> = problem_set().into_iter().filter(|c| only.as_ref().is_none_or(|o| &c.name == o)).collect();
@@ -269,20 +269,22 @@ fn compare(variants: &[(&str, SolverOptions)]) -> Vec<Vec<String>> {
         line += &format!(" {t:>14}");
     }
     eprintln!("{line}\n{} cases", cases.len());
-    failures
+    (failures, totals)
 }
 
 /// The whole set with both strategies, iterations printed side by side; fails if any case
-/// fails with the default (monotone) or the adaptive strategy.
+/// fails with the default (monotone) or the adaptive strategy, or if adaptive needs more
+/// iterations over the set than monotone (docs/solver.md: 896 against 991).
 #[test]
 fn the_problem_set_is_solved_with_adaptive_mu_too() {
     let variants = [
         ("monotone", SolverOptions::default()),
         ("adaptive", SolverOptions { mu_strategy: MuStrategy::Adaptive, ..Default::default() }),
     ];
-    let failures = compare(&variants);
+    let (failures, totals) = compare(&variants);
     let all: Vec<String> = failures.into_iter().flatten().collect();
     assert!(all.is_empty(), "{} failures:\n{}", all.len(), all.join("\n"));
+    assert!(totals[1] < totals[0], "adaptive {} iterations, monotone {}", totals[1], totals[0]);
 }
 
 /// Every oracle × globalisation (`cargo test --test nlp_problems adaptive_variants -- --ignored
@@ -299,7 +301,7 @@ fn adaptive_variants() {
         ("qf/never", adaptive(MuOracle::QualityFunction, MuGlobalization::Never)),
         ("probing/never", adaptive(MuOracle::Probing, MuGlobalization::Never)),
     ];
-    for (k, f) in compare(&variants).iter().enumerate() {
+    for (k, f) in compare(&variants).0.iter().enumerate() {
         eprintln!("{}: {} failures {:?}", variants[k].0, f.len(), f);
     }
 }
