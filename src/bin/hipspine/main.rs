@@ -60,6 +60,10 @@ MODEL_OPTIONS
                                        transcription (default: the sit-to-stand's)
                        --curvature-threshold X  gn-constraints: rows with |multiplier| ≤
                                        X·2σT·w_p add no curvature (default 1e-3)
+                       --jump-quadrature  each side of the seat-off integrated with its
+                                       own points (docs/sit-to-stand.md, The seat-off jump)
+                       --junctions     the grid split at seat-off into two phases joined by
+                                       a left and a right node: the controls may jump there
                        --mu monotone|adaptive|adaptive-probing  the NLP's barrier update
                                        (default: the sit-to-stand's, monotone)
                        --nlp-tolerance X  the NLP tolerance (default the settings' 5e-5)

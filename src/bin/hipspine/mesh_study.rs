@@ -52,7 +52,10 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
 /// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X]
-/// [--mu monotone|adaptive|adaptive-probing] [--nlp-tolerance X]`.
+/// [--mu monotone|adaptive|adaptive-probing] [--nlp-tolerance X] [--jump-quadrature] [--junctions]`.
+/// `--jump-quadrature`: each side of the seat-off (and seat contact) integrated with its own
+/// points (`CollocationOptions::jump_quadrature`); `--junctions`: the grid split at seat-off
+/// into two phases joined by a left and a right node (`CollocationOptions::junctions`).
 /// `--direct`: one cold NLP run per solve (no stall detector, continuation or polish,
 /// `SitToStand::solve_direct`); `--nlp defaults`: the solver's default line search instead of
 /// `sts::sts_nlp_options`; `--log DIR`: the iteration log of every solve that does not converge;
@@ -61,7 +64,7 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 /// tolerance instead of the settings' (5e-5), to tell different local optima from answers
 /// that differ within the tolerance.
 pub fn run(raw: &[String]) -> Result<(), String> {
-    let args = Args::parse(raw, &["json", "table10", "direct"])?;
+    let args = Args::parse(raw, &["json", "table10", "direct", "jump-quadrature", "junctions"])?;
     let schema = InputSchema::current();
     let json = args.flag("json");
     let _ = args.flag("table10");
@@ -101,7 +104,9 @@ pub fn run(raw: &[String]) -> Result<(), String> {
             || format!("`--curvature-threshold`: `{v}` is not a number ≥ 0"),
         )?),
     };
-    let custom_hessian = hessian.is_some() || curvature_threshold.is_some();
+    let jump_quadrature = args.flag("jump-quadrature");
+    let junctions = args.flag("junctions");
+    let custom_hessian = hessian.is_some() || curvature_threshold.is_some() || jump_quadrature || junctions;
     let methods: Vec<String> = list(&args, "methods")
         .unwrap_or_else(|| vec!["trapezoid".into(), "hermite-simpson".into()]);
     for m in &methods {
@@ -182,6 +187,8 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     if let Some(c) = curvature_threshold {
                         p.options.curvature_threshold = c;
                     }
+                    p.options.jump_quadrature = jump_quadrature;
+                    p.options.junctions = junctions;
                     Ok(p)
                 };
                 let sol = if direct
