@@ -27,6 +27,7 @@
 //! [`bench_problem`]).
 
 mod bench;
+mod curvature;
 mod method;
 mod solution;
 mod transcription;

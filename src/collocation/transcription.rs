@@ -10,6 +10,7 @@
 
 use std::cell::RefCell;
 
+use super::curvature::{self, TapeVar};
 use super::method::{Method, Stencil};
 use super::solution::OcpSolution;
 use super::{Bounds, DynamicsForm, Guess, HessianMode, OcpFunctions, OcpProblem};
@@ -19,7 +20,8 @@ use crate::scalar::{Dual, Scalar};
 /// Seeded inputs per dual-number evaluation.
 const CHUNK: usize = 8;
 type D = Dual<CHUNK>;
-/// Seeded inputs per pass of the curvature gradients of [`HessianMode::GaussNewtonConstraints`].
+/// Seeded inputs per pass of the finite-difference curvature gradients (tests only).
+#[cfg(test)]
 const WIDE: usize = 32;
 
 /// Values and first derivatives at one point, w.r.t. the point's `(x, u)`.
@@ -101,6 +103,19 @@ struct Sparsity {
     /// path-constraint row (nx..nx+nc), the lower-triangle pairs (i ≥ j) of its Hessian that
     /// are not identically zero (empty for a linear row).
     curved_rows: Vec<Vec<(usize, usize)>>,
+    /// [`HessianMode::GaussNewtonConstraints`]: the [`CurvaturePlan`] of every set of active
+    /// rows met so far (it depends on the set only).
+    plans: RefCell<std::collections::HashMap<Vec<usize>, CurvaturePlan>>,
+}
+
+/// How [`Transcription::add_row_curvature`] computes the curvature of one set of active rows:
+/// the tape's directions (a vertex cover of the rows' curved pairs) and, for every pair, where
+/// its value lands in `h` and where it is read in the columns (along its first cover end).
+#[derive(Clone, Debug, Default)]
+struct CurvaturePlan {
+    cover: Vec<usize>,
+    /// (index in the nz × nz `h`, index in the nz × cover.len() columns).
+    picks: Vec<(usize, usize)>,
 }
 
 /// Pairs (i ≥ j) of every support set, deduplicated and sorted.
@@ -277,7 +292,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             b_all.extend(jb.iter().cloned());
         }
         let hess_b = pairs_of(&b_all);
-        Sparsity { jf, jc, hess, jb, hess_b, nonlinear, curved_rows }
+        Sparsity { jf, jc, hess, jb, hess_b, nonlinear, curved_rows, plans: RefCell::default() }
     }
 
     /// The curved pairs of every dynamics and path-constraint row: at two pseudo-random points
@@ -325,6 +340,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
     /// `Sparsity::curved_rows`, coefficient) w.r.t. the variables `seeds`, into `out[seed]`.
     /// Seeds go in chunks of [`WIDE`] (one model pass for up to 32 of them: the non-dual part
     /// of a pass, e.g. every sin and cos, is paid once instead of four times).
+    #[cfg(test)]
     fn curved_rows_grad(&self, t: f64, v: &[f64], seeds: &[usize], active: &[(usize, f64)], out: &mut [f64]) {
         type W = Dual<WIDE>;
         let (nx, nz, nr, nc) = (self.nx, self.nz, self.nr, self.nc);
@@ -349,15 +365,12 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         debug_assert_eq!(vars.len(), nz);
     }
 
-    /// The curvature `Σ coef ∇²row` of the `active` rows at point `p` (cached derivatives
-    /// `pj`), added to the lower triangle of `h` (nz × nz, row-major). The pairs of the active
-    /// rows are covered greedily by variables (every pair has an end in the cover, every
-    /// curved diagonal is in it); each cover variable `k` costs one dual-number gradient at
-    /// `v + δ eₖ` over the variables of its pairs not yet differenced along another cover
-    /// variable, differenced against the cached gradient at `v` (forward differences,
-    /// δ = 1e-7 (1 + |vₖ|)).
-    fn add_row_curvature(&self, t: f64, v: &[f64], pj: &PointJac, active: &[(usize, f64)], h: &mut [f64]) {
-        let (nx, nz) = (self.nx, self.nz);
+    /// The pairs of the `active` rows (index as in `Sparsity::curved_rows`) and a vertex cover
+    /// of them, most-connected variable first: `(curved, pairs, cover)` with `curved[i·nz + j]`
+    /// for every pair (i ≥ j). Greedy: the curved diagonals first, then the variable with the
+    /// most uncovered pairs.
+    fn curvature_plan(&self, active: &[(usize, f64)]) -> (Vec<bool>, Vec<(usize, usize)>, Vec<usize>) {
+        let nz = self.nz;
         let mut curved = vec![false; nz * nz];
         let mut pairs = Vec::new();
         for &(row, _) in active {
@@ -368,15 +381,15 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
                 }
             }
         }
-        // Greedy vertex cover: the curved diagonals first, then the most-connected variable.
         let mut cover = vec![false; nz];
         for &(i, j) in &pairs {
             if i == j {
                 cover[i] = true;
             }
         }
+        let mut degree = vec![0usize; nz];
         loop {
-            let mut degree = vec![0usize; nz];
+            degree.iter_mut().for_each(|d| *d = 0);
             for &(i, j) in &pairs {
                 if !cover[i] && !cover[j] {
                     degree[i] += 1;
@@ -389,12 +402,76 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             }
             cover[best] = true;
         }
-        let jac = |row: usize, k: usize| if row < nx { pj.jf[row * nz + k] } else { pj.jc[(row - nx) * nz + k] };
-        // Each pair is differenced once, along the first cover variable (most pairs first)
-        // that reaches it: `done[i·nz + j]` once it has a value.
         let mut order: Vec<usize> = (0..nz).filter(|&k| cover[k]).collect();
         let pairs_of_k = |k: usize| (0..nz).filter(|&j| curved[k.max(j) * nz + k.min(j)]).count();
         order.sort_by_key(|&k| std::cmp::Reverse(pairs_of_k(k)));
+        (curved, pairs, order)
+    }
+
+    /// The curvature `Σ coef ∇²row` of the `active` rows at the point `(t, v)`, added on the
+    /// rows' curved pairs to the lower triangle of `h` (nz × nz, row-major). One recording of
+    /// the point functions on a [`TapeVar`] tape and one forward-over-reverse sweep
+    /// ([`curvature::hessian_columns`]) give the exact columns `∇²φ eₖ` of the cover variables
+    /// `k` of [`Self::curvature_plan`]; every pair has an end in the cover.
+    fn add_row_curvature(&self, t: f64, v: &[f64], active: &[(usize, f64)], h: &mut [f64]) {
+        let (nx, nz, nr, nc) = (self.nx, self.nz, self.nr, self.nc);
+        let key: Vec<usize> = active.iter().map(|&(row, _)| row).collect();
+        if !self.sp.plans.borrow().contains_key(&key) {
+            let (_, pairs, cover) = self.curvature_plan(active);
+            let m = cover.len();
+            let mut pos = vec![usize::MAX; nz];
+            for (c, &k) in cover.iter().enumerate() {
+                pos[k] = c;
+            }
+            let picks = pairs
+                .iter()
+                .map(|&(i, j)| {
+                    // Along the first cover variable (in `cover`) of the pair.
+                    let (row, c) = match (pos[i], pos[j]) {
+                        (pi, pj) if pj != usize::MAX && (pi == usize::MAX || pj <= pi) => (i, pj),
+                        (pi, _) => (j, pi),
+                    };
+                    (i * nz + j, row * m + c)
+                })
+                .collect();
+            let mut plans = self.sp.plans.borrow_mut();
+            if plans.len() > 4096 {
+                plans.clear();
+            }
+            plans.insert(key.clone(), CurvaturePlan { cover, picks });
+        }
+        let plans = self.sp.plans.borrow();
+        let plan = &plans[&key];
+        let mut vars = Vec::with_capacity(nz);
+        TapeVar::start(v, &mut vars);
+        let mut fd = vec![TapeVar::cst(0.0); nx];
+        let mut rd = vec![TapeVar::cst(0.0); nr];
+        let mut cd = vec![TapeVar::cst(0.0); nc];
+        self.eval_point(t, &vars, &mut fd, &mut rd, &mut cd);
+        let outputs: Vec<(usize, f64)> = active
+            .iter()
+            .filter_map(|&(row, coef)| {
+                let y = if row < nx { fd[row] } else { cd[row - nx] };
+                y.node().map(|n| (n, coef))
+            })
+            .collect();
+        let mut cols = vec![0.0; nz * plan.cover.len()];
+        curvature::hessian_columns(nz, &plan.cover, &outputs, &mut cols);
+        for &(at, from) in &plan.picks {
+            h[at] += cols[from];
+        }
+    }
+
+    /// The curvature as [`Self::add_row_curvature`] computed it before the tape (kept to test
+    /// the tape against it): each cover variable `k` costs one dual-number gradient at
+    /// `v + δ eₖ` over the variables of its pairs not yet differenced along another cover
+    /// variable, differenced against the cached gradient at `v` (forward differences,
+    /// δ = `rel_step` (1 + |vₖ|); it was 1e-7; a negative step gives backward differences).
+    #[cfg(test)]
+    fn add_row_curvature_fd(&self, t: f64, v: &[f64], pj: &PointJac, active: &[(usize, f64)], rel_step: f64, h: &mut [f64]) {
+        let (nx, nz) = (self.nx, self.nz);
+        let (curved, pairs, order) = self.curvature_plan(active);
+        let jac = |row: usize, k: usize| if row < nx { pj.jf[row * nz + k] } else { pj.jc[(row - nx) * nz + k] };
         let mut done = vec![false; nz * nz];
         let mut w = v.to_vec();
         let mut g = vec![0.0; nz];
@@ -404,7 +481,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             if seeds.is_empty() {
                 continue;
             }
-            let step = 1e-7 * (1.0 + v[k].abs());
+            let step = rel_step * (1.0 + v[k].abs());
             w[k] = v[k] + step;
             self.curved_rows_grad(t, &w, &seeds, active, &mut g);
             w[k] = v[k];
@@ -991,7 +1068,7 @@ impl<F: OcpFunctions> NlpProblem for Transcription<'_, F> {
                     }
                     if !active.is_empty() {
                         let t = self.time_of(z, p);
-                        self.add_row_curvature(t, &z[o..o + nz], pj, &active, &mut h);
+                        self.add_row_curvature(t, &z[o..o + nz], &active, &mut h);
                     }
                 }
                 HessianMode::Exact => {
@@ -1062,7 +1139,13 @@ impl<F: OcpFunctions> NlpProblem for Transcription<'_, F> {
         let mut xs: Vec<f64> = idx.iter().map(|&i| z[i]).collect();
         let mut hb = vec![0.0; n2 * n2];
         let (mut bp, mut bm) = (Vec::new(), Vec::new());
-        for k in 0..n2 {
+        // Only the columns the pattern reads (the COM row of the sit-to-stand: 10 of 2 nx).
+        let mut in_pattern = vec![false; n2];
+        for &(a, b) in &self.sp.hess_b {
+            in_pattern[a] = true;
+            in_pattern[b] = true;
+        }
+        for k in (0..n2).filter(|&k| in_pattern[k]) {
             let step = 1e-5 * (1.0 + xs[k].abs());
             let v0 = xs[k];
             xs[k] = v0 + step;
@@ -1087,5 +1170,67 @@ impl<F: OcpFunctions> Transcription<'_, F> {
     fn boundary_indices(&self) -> Vec<usize> {
         let (b0, bf) = (self.block(0), self.block(self.np - 1));
         (0..self.nx).map(|i| b0 + i).chain((0..self.nx).map(|i| bf + i)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tape_curvature_reproduces_the_finite_difference_curvature() {
+        // The sit-to-stand: every curved row (torques, COP, ground force, hip position, and the
+        // fused rows' linear ones left out by the probe) active at once, with mixed signs, at
+        // points before and after the seat-off, off the guess.
+        use crate::sts::{build_problem, Scenario, StsSettings};
+        for (name, hermite_simpson) in [("normal", false), ("fusion-S1-L5-L4", true)] {
+            let sc = Scenario { segments: 8, ..Scenario::named(name).unwrap() };
+            let st = StsSettings { hermite_simpson, ..Default::default() };
+            let mut p = build_problem(&sc, &st).unwrap();
+            p.options.hessian = HessianMode::GaussNewtonConstraints;
+            let tr = Transcription::new(&p);
+            let nz = tr.nz;
+            let mut z = vec![0.0; tr.n_variables()];
+            tr.initial_point(&mut z);
+            for (k, v) in z.iter_mut().enumerate().skip(2) {
+                *v += 0.05 * (1.0 + v.abs()) * ((k as f64) * 0.77).sin();
+            }
+            tr.ensure_cache(&z);
+            let cache = tr.cache.borrow();
+            let active: Vec<(usize, f64)> = tr
+                .sp
+                .curved_rows
+                .iter()
+                .enumerate()
+                .filter(|(_, pairs)| !pairs.is_empty())
+                .map(|(row, _)| (row, ((row as f64) * 1.7).cos()))
+                .collect();
+            assert!(active.len() >= 10, "{name}: {} curved rows", active.len());
+            for p in [0, tr.np / 3, tr.np - 1] {
+                let (o, t) = (tr.block(p), tr.time_of(&z, p));
+                let (mut tape, mut fwd, mut bwd) = (vec![0.0; nz * nz], vec![0.0; nz * nz], vec![0.0; nz * nz]);
+                tr.add_row_curvature(t, &z[o..o + nz], &active, &mut tape);
+                // The old values (forward differences, step 1e-7) and the backward ones.
+                tr.add_row_curvature_fd(t, &z[o..o + nz], &cache.points[p], &active, 1e-7, &mut fwd);
+                tr.add_row_curvature_fd(t, &z[o..o + nz], &cache.points[p], &active, -1e-7, &mut bwd);
+                let scale = fwd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                assert!(scale > 1e-3, "{name} point {p}: no curvature");
+                let mut written = 0;
+                for i in 0..nz * nz {
+                    assert_eq!(tape[i] != 0.0, fwd[i] != 0.0, "{name} point {p} pair {i}: pattern");
+                    written += usize::from(fwd[i] != 0.0);
+                    let (row, col) = (i / nz, i % nz);
+                    // Central differences (truncation O(δ²)) agree with the tape to rounding.
+                    let central = 0.5 * (fwd[i] + bwd[i]);
+                    let err = (tape[i] - central).abs();
+                    assert!(err <= 1e-7 * (scale + central.abs()), "{name} point {p} ({row}, {col}): tape {} central {central}", tape[i]);
+                    // The old forward values within their own truncation error, O(δ) = |fwd − bwd| / 2.
+                    let err = (tape[i] - fwd[i]).abs();
+                    let trunc = 0.5 * (fwd[i] - bwd[i]).abs();
+                    assert!(err <= 1.5 * trunc + 1e-7 * (scale + fwd[i].abs()), "{name} point {p} ({row}, {col}): tape {} forward {}", tape[i], fwd[i]);
+                }
+                assert!(written > 100, "{name} point {p}: {written} pairs");
+            }
+        }
     }
 }
