@@ -231,8 +231,9 @@ pub enum HessianMode {
     /// `ℓ` dropped) plus the curvature of the dynamics and constraints, `T Σᵢ μᵢ ∇²fᵢ +
     /// Σⱼ λⱼ ∇²cⱼ` per point and `Σ λ_b ∇²b` at the boundary (μ the defect multipliers summed
     /// with the stencil weights). Only the rows and variable pairs found curved when the
-    /// problem is probed are differentiated, by forward differences of dual-number gradients
-    /// from the unperturbed point; a row whose multiplier is at most
+    /// problem is probed are differentiated, exactly: one recording of the point functions on
+    /// a tape and one forward-over-reverse sweep along a vertex cover of the pairs per point
+    /// (`collocation::curvature`); a row whose multiplier is at most
     /// [`CollocationOptions::curvature_threshold`] × 2σT·w_p is left out (a point with no
     /// such row keeps its Gauss–Newton block only).
     GaussNewtonConstraints,
