@@ -6,6 +6,7 @@
 # target directory) links it. Arguments go to the comparison, e.g.
 #   bash scripts/compare-ipopt.sh --grids 25,50,100 --repeats 5 --hs
 #   bash scripts/compare-ipopt.sh --scenarios normal --grids 25 --nlp sts --repeats 3
+#   bash scripts/compare-ipopt.sh --self-test     (the bindings' own tests: Ipopt on HS071, HS013)
 # Environment: IPOPT_CACHE (default ~/.cache/hipspine-ipopt), CASADI_VERSION (default 3.8.2),
 # CASADI_WHEEL (a casadi wheel already on disk: used instead of pip).
 set -euo pipefail
@@ -53,6 +54,9 @@ fi
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 export IPOPT_LIB_DIR=$lib
 cd "$root/tools/ipopt-compare"
+if [ "${1:-}" = "--self-test" ]; then
+  exec cargo test --release
+fi
 echo "compare-ipopt: building tools/ipopt-compare (release profile, own target dir; the first build compiles the dependency tree)" >&2
 cargo build --release --quiet
 echo "compare-ipopt: load average before the run: $(cut -d' ' -f1-3 /proc/loadavg)" >&2

@@ -275,6 +275,8 @@ struct Row {
     problem: String,
     /// A sit-to-stand NLP (counted in the summary), not a test problem.
     sts: bool,
+    /// Its segments and method (the summary's groups).
+    group: String,
     options: String,
     size: String,
     ours: Run,
@@ -318,6 +320,7 @@ fn compare(
     let row = Row {
         problem: label.to_string(),
         sts: false,
+        group: String::new(),
         options: options_label,
         size,
         ours_ms: median(a.iter().map(|r| r.ms).collect()),
@@ -446,6 +449,7 @@ fn main() {
                         };
                         let mut row = compare(&label, tag, &mut make, &o, repeats);
                         row.sts = true;
+                        row.group = format!("{method} @{n}");
                         rows.push(row);
                     }
                 }
@@ -495,12 +499,22 @@ fn main() {
     let mut tags: Vec<String> = rows.iter().map(|r| r.options.clone()).collect();
     tags.sort();
     tags.dedup();
-    for tag in tags.iter() {
-        let both: Vec<&Row> = rows
-            .iter()
-            .filter(|r| &r.options == tag && r.sts && r.ours.converged && r.theirs.converged)
-            .collect();
-        let all = rows.iter().filter(|r| &r.options == tag && r.sts).count();
+    let mut groups: Vec<String> = rows.iter().filter(|r| r.sts).map(|r| r.group.clone()).collect();
+    groups.sort_by_key(|g| (g.split('@').next().unwrap_or("").to_string(), g.rsplit('@').next().and_then(|n| n.parse::<usize>().ok())));
+    groups.dedup();
+    let selections: Vec<(String, Option<String>)> = tags
+        .iter()
+        .flat_map(|t| std::iter::once((t.clone(), None)).chain(groups.iter().map(move |g| (t.clone(), Some(g.clone())))))
+        .collect();
+    for (tag, group) in selections.iter() {
+        let tag = &tag;
+        let in_sel = |r: &&Row| &&r.options == tag && r.sts && group.as_ref().is_none_or(|g| &r.group == g);
+        let both: Vec<&Row> = rows.iter().filter(in_sel).filter(|r| r.ours.converged && r.theirs.converged).collect();
+        let all = rows.iter().filter(in_sel).count();
+        let tag = match group {
+            None => format!("{tag}, all"),
+            Some(g) => format!("{tag}, {g}"),
+        };
         if both.is_empty() {
             continue;
         }
@@ -509,20 +523,79 @@ fn main() {
             .iter()
             .map(|r| (r.theirs_ms / r.theirs.iterations.max(1) as f64) / (r.ours_ms / r.ours.iterations.max(1) as f64))
             .collect();
+        // Each solver's own time per iteration (total − callbacks), the linear algebra and
+        // the algorithm without the (shared) function evaluations.
+        let own_per_it: Vec<f64> = both
+            .iter()
+            .map(|r| {
+                ((r.theirs_ms - r.theirs_eval_ms) / r.theirs.iterations.max(1) as f64)
+                    / ((r.ours_ms - r.ours_eval_ms) / r.ours.iterations.max(1) as f64)
+            })
+            .collect();
         let same = both.iter().filter(|r| (r.ours.objective - r.theirs.objective).abs() <= 1e-6 * r.ours.objective.abs()).count();
         let geo = (ratios.iter().map(|r| r.ln()).sum::<f64>() / ratios.len() as f64).exp();
         println!(
-            "options {tag}: both converged in {}/{all} sit-to-stand cases; Ipopt/ours time: median {:.2}, geometric mean {:.2}, min {:.2}, max {:.2}; per iteration: median {:.2}; same objective (≤1e-6 rel.) in {same}/{}",
+            "options {tag}: both converged in {}/{all} sit-to-stand cases; Ipopt/ours time: median {:.2}, geometric mean {:.2}, min {:.2}, max {:.2}; per iteration: median {:.2} (without the callbacks: {:.2}); same objective (≤1e-6 rel.) in {same}/{}",
             both.len(),
             median(ratios.clone()),
             geo,
             ratios.iter().cloned().fold(f64::INFINITY, f64::min),
             ratios.iter().cloned().fold(0.0, f64::max),
             median(per_it),
+            median(own_per_it),
             both.len()
         );
-        let only_ours = rows.iter().filter(|r| &r.options == tag && r.sts && r.ours.converged && !r.theirs.converged).count();
-        let only_theirs = rows.iter().filter(|r| &r.options == tag && r.sts && !r.ours.converged && r.theirs.converged).count();
+        let only_ours = rows.iter().filter(in_sel).filter(|r| r.ours.converged && !r.theirs.converged).count();
+        let only_theirs = rows.iter().filter(in_sel).filter(|r| !r.ours.converged && r.theirs.converged).count();
         println!("options {tag}: converged only ours {only_ours}, only Ipopt {only_theirs}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bindings hand a problem to Ipopt correctly: HS071 (dense Jacobian, lower-triangle
+    /// Hessian, one equality, one inequality) reaches the published optimum, through the
+    /// timing wrapper, with the options of both option sets (Ipopt refuses unknown ones).
+    #[test]
+    fn ipopt_solves_hs071_through_our_callbacks_with_both_option_sets() {
+        for o in [SolverOptions::default(), sts_nlp_options(&StsSettings::default())] {
+            let r = theirs(&Hs071, &ipopt_options(&o));
+            assert!(r.converged, "{}", r.status);
+            assert!((r.objective - 17.0140173).abs() < 1e-6 * 17.0, "{}", r.objective);
+            assert!(r.eval_ms > 0.0);
+        }
+        let x = ipopt::solve(&Hs071, &ipopt_options(&SolverOptions::default())).unwrap().x;
+        for (a, b) in x.iter().zip([1.0, 4.7429994, 3.8211503, 1.3794082]) {
+            assert!((a - b).abs() < 1e-6, "{x:?}");
+        }
+    }
+
+    /// Scaling the objective scales the Hessian's objective part too (HS071 × 10⁴ has the
+    /// same minimiser), and HS013's derivatives are right (its minimiser (1, 0)).
+    #[test]
+    fn the_extra_test_problems_have_their_published_answers() {
+        let o = ipopt_options(&SolverOptions::default());
+        let r = ipopt::solve(&ScaledObjective(Hs071, 1e4), &o).unwrap();
+        assert!(ipopt::converged(r.status));
+        assert!((r.objective - 17.0140173e4).abs() < 1e-6 * 17.0e4, "{}", r.objective);
+        let r = ipopt::solve(&Hs013, &o).unwrap();
+        assert!(ipopt::converged(r.status));
+        assert!((r.x[0] - 1.0).abs() < 1e-2 && r.x[1].abs() < 1e-2, "{:?}", r.x);
+    }
+
+    /// A refused option is an error naming it, not a silent default.
+    #[test]
+    fn a_refused_option_is_reported() {
+        let e = ipopt::solve(&Hs071, &[Opt::Num("no_such_option", 1.0)]).unwrap_err();
+        assert!(e.contains("no_such_option"), "{e}");
+    }
+
+    #[test]
+    fn the_violation_measure_counts_bounds_and_rows() {
+        assert_eq!(violation(&Hs071, &[1.0, 4.7429994, 3.8211503, 1.3794082]) < 1e-5, true);
+        // x₁ = 0.5 is 0.5 below its bound; Σx² = 0.25 + 75 ≠ 40.
+        assert!((violation(&Hs071, &[0.5, 5.0, 5.0, 5.0]) - 35.25).abs() < 1e-12);
     }
 }
