@@ -100,9 +100,9 @@ pub fn version() -> (i32, i32, i32) {
 /// One option of Ipopt's options list.
 #[derive(Clone, Debug)]
 pub enum Opt {
-    Num(&'static str, f64),
-    Int(&'static str, i32),
-    Str(&'static str, &'static str),
+    Num(String, f64),
+    Int(String, i32),
+    Str(String, String),
 }
 
 /// What [`solve`] returns.
@@ -297,6 +297,10 @@ extern "C" fn intermediate(
     })
 }
 
+fn c(s: &str) -> CString {
+    CString::new(s).unwrap_or_else(|_| CString::new("(contains NUL)").unwrap())
+}
+
 /// One cold Ipopt solve of `p` from its own initial point with `options`.
 pub fn solve(p: &dyn NlpProblem, options: &[Opt]) -> Result<IpoptResult, String> {
     let n = p.n_variables();
@@ -342,13 +346,9 @@ pub fn solve(p: &dyn NlpProblem, options: &[Opt]) -> Result<IpoptResult, String>
         }
         for o in options {
             let ok = match o {
-                Opt::Num(k, v) => AddIpoptNumOption(prob, CString::new(*k).unwrap().as_ptr(), *v),
-                Opt::Int(k, v) => AddIpoptIntOption(prob, CString::new(*k).unwrap().as_ptr(), *v),
-                Opt::Str(k, v) => AddIpoptStrOption(
-                    prob,
-                    CString::new(*k).unwrap().as_ptr(),
-                    CString::new(*v).unwrap().as_ptr(),
-                ),
+                Opt::Num(k, v) => AddIpoptNumOption(prob, c(k).as_ptr(), *v),
+                Opt::Int(k, v) => AddIpoptIntOption(prob, c(k).as_ptr(), *v),
+                Opt::Str(k, v) => AddIpoptStrOption(prob, c(k).as_ptr(), c(v).as_ptr()),
             };
             if !ok {
                 FreeIpoptProblem(prob);

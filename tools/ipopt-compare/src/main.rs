@@ -8,7 +8,8 @@
 //! scripts/compare-ipopt.sh; see docs/solver.md, "Against Ipopt".
 //!
 //! `ipopt-compare [--scenarios normal,stiff,…] [--grids 25,50,100]
-//! [--methods trapezoid,hermite-simpson] [--nlp sts,defaults] [--repeats 5] [--hs]`
+//! [--methods trapezoid,hermite-simpson] [--nlp sts,defaults] [--repeats 5] [--tolerance T]
+//! [--ipopt-num|--ipopt-int|--ipopt-str KEY=VALUE]… [--log DIR] [--hs] [--no-sts]`
 
 mod ipopt;
 
@@ -23,37 +24,39 @@ use std::time::Instant;
 /// Ipopt's options for ours, where the two codes have the same option (docs/solver.md, "Options
 /// against Ipopt 3.14"). Not mapped (no Ipopt counterpart): `soc_corrected_multipliers`,
 /// `backtrack_to_tiny_steps`; warm-start options (both solves are cold).
-fn ipopt_options(o: &SolverOptions) -> Vec<Opt> {
+/// `extra` (`--ipopt-num/int/str KEY=VALUE`) follow; a later value of the same option wins.
+fn ipopt_options(o: &SolverOptions, extra: &[Opt]) -> Vec<Opt> {
     let mut v = vec![
-        Opt::Str("sb", "yes"),
-        Opt::Int("print_level", 0),
-        Opt::Str("linear_solver", "mumps"),
-        Opt::Str("hessian_approximation", "exact"),
-        Opt::Str("mu_strategy", "monotone"),
-        Opt::Num("tol", o.tolerance),
-        Opt::Num("constr_viol_tol", o.constraint_tolerance),
-        Opt::Num("dual_inf_tol", o.dual_tolerance),
-        Opt::Num("compl_inf_tol", o.compl_tolerance),
-        Opt::Int("max_iter", o.max_iterations as i32),
-        Opt::Num("acceptable_tol", o.acceptable_tolerance),
-        Opt::Int("acceptable_iter", o.acceptable_iterations as i32),
-        Opt::Num("acceptable_constr_viol_tol", o.acceptable_constraint_tolerance),
-        Opt::Num("acceptable_compl_inf_tol", o.acceptable_compl_tolerance),
-        Opt::Num("acceptable_dual_inf_tol", o.acceptable_dual_tolerance),
-        Opt::Num("mu_init", o.mu_init),
-        Opt::Num("bound_relax_factor", o.bound_relax_factor),
-        Opt::Int("max_soc", if o.second_order_correction { o.max_soc as i32 } else { 0 }),
-        Opt::Int("watchdog_shortened_iter_trigger", o.watchdog_trigger as i32),
-        Opt::Int("watchdog_trial_iter_max", o.watchdog_trial_iterations.max(1) as i32),
-        Opt::Int("max_refinement_steps", o.max_refinement_steps as i32),
-        Opt::Num("constr_mult_init_max", if o.least_squares_multipliers { 1e3 } else { 0.0 }),
+        Opt::Str("sb".into(), "yes".into()),
+        Opt::Int("print_level".into(), 0),
+        Opt::Str("linear_solver".into(), "mumps".into()),
+        Opt::Str("hessian_approximation".into(), "exact".into()),
+        Opt::Str("mu_strategy".into(), "monotone".into()),
+        Opt::Num("tol".into(), o.tolerance),
+        Opt::Num("constr_viol_tol".into(), o.constraint_tolerance),
+        Opt::Num("dual_inf_tol".into(), o.dual_tolerance),
+        Opt::Num("compl_inf_tol".into(), o.compl_tolerance),
+        Opt::Int("max_iter".into(), o.max_iterations as i32),
+        Opt::Num("acceptable_tol".into(), o.acceptable_tolerance),
+        Opt::Int("acceptable_iter".into(), o.acceptable_iterations as i32),
+        Opt::Num("acceptable_constr_viol_tol".into(), o.acceptable_constraint_tolerance),
+        Opt::Num("acceptable_compl_inf_tol".into(), o.acceptable_compl_tolerance),
+        Opt::Num("acceptable_dual_inf_tol".into(), o.acceptable_dual_tolerance),
+        Opt::Num("mu_init".into(), o.mu_init),
+        Opt::Num("bound_relax_factor".into(), o.bound_relax_factor),
+        Opt::Int("max_soc".into(), if o.second_order_correction { o.max_soc as i32 } else { 0 }),
+        Opt::Int("watchdog_shortened_iter_trigger".into(), o.watchdog_trigger as i32),
+        Opt::Int("watchdog_trial_iter_max".into(), o.watchdog_trial_iterations.max(1) as i32),
+        Opt::Int("max_refinement_steps".into(), o.max_refinement_steps as i32),
+        Opt::Num("constr_mult_init_max".into(), if o.least_squares_multipliers { 1e3 } else { 0.0 }),
     ];
     if o.scaling_max_gradient > 0.0 {
-        v.push(Opt::Str("nlp_scaling_method", "gradient-based"));
-        v.push(Opt::Num("nlp_scaling_max_gradient", o.scaling_max_gradient));
+        v.push(Opt::Str("nlp_scaling_method".into(), "gradient-based".into()));
+        v.push(Opt::Num("nlp_scaling_max_gradient".into(), o.scaling_max_gradient));
     } else {
-        v.push(Opt::Str("nlp_scaling_method", "none"));
+        v.push(Opt::Str("nlp_scaling_method".into(), "none".into()));
     }
+    v.extend(extra.iter().cloned());
     v
 }
 
@@ -295,9 +298,11 @@ fn compare(
     options_label: String,
     make: &mut dyn FnMut(&mut dyn FnMut(&dyn NlpProblem)),
     o: &SolverOptions,
+    extra: &[Opt],
     repeats: usize,
+    log: Option<&str>,
 ) -> Row {
-    let io = ipopt_options(o);
+    let io = ipopt_options(o, extra);
     let mut a: Vec<Run> = Vec::new();
     let mut b: Vec<Run> = Vec::new();
     let mut size = String::new();
@@ -311,6 +316,25 @@ fn compare(
         if k == 0 && !(a[0].converged && b[0].converged) {
             break;
         }
+    }
+    // `--log DIR`: one more, untimed solve by each with its iteration log: ours (print_level 1)
+    // to DIR/<label>-<options>-ours.log, Ipopt's (file_print_level 5) to …-ipopt.log.
+    if let Some(dir) = log {
+        let stem = format!("{dir}/{}-{}", label.replace([':', '@', ' ', ','], "_"), options_label.replace([' ', ','], "_"));
+        make(&mut |p| {
+            let mut s = NlpSolver::new(SolverOptions { print_level: 1, ..o.clone() }).expect("valid options");
+            let sol = s.solve(p);
+            std::fs::write(format!("{stem}-ours.log"), sol.log.join("\n"))
+                .unwrap_or_else(|e| fail(&format!("`--log`: cannot write in `{dir}`: {e}")));
+        });
+        // The extra options last, so that they may change file_print_level too.
+        let mut with_file = ipopt_options(o, &[]);
+        with_file.push(Opt::Str("output_file".into(), format!("{stem}-ipopt.log")));
+        with_file.push(Opt::Int("file_print_level".into(), 5));
+        with_file.extend(extra.iter().cloned());
+        make(&mut |p| {
+            let _ = ipopt::solve(p, &with_file);
+        });
     }
     for (runs, who) in [(&a, "ours"), (&b, "Ipopt")] {
         if runs.iter().any(|r| r.iterations != runs[0].iterations || r.objective.to_bits() != runs[0].objective.to_bits()) {
@@ -368,15 +392,28 @@ fn fail(msg: &str) -> ! {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let known = ["--scenarios", "--grids", "--methods", "--nlp", "--repeats", "--tolerance"];
+    let known = ["--scenarios", "--grids", "--methods", "--nlp", "--repeats", "--tolerance", "--log"];
+    // Ipopt options added after the mapped ones (experiments, e.g. `--ipopt-num
+    // soft_resto_pderror_reduction_factor=0`); they are printed with the results.
+    let mut extra: Vec<Opt> = Vec::new();
     let mut k = 0;
     while k < args.len() {
         if known.contains(&args[k].as_str()) {
             k += 2;
+        } else if ["--ipopt-num", "--ipopt-int", "--ipopt-str"].contains(&args[k].as_str()) {
+            let kv = args.get(k + 1).unwrap_or_else(|| fail(&format!("`{}` needs KEY=VALUE", args[k])));
+            let (key, value) = kv.split_once('=').unwrap_or_else(|| fail(&format!("`{}`: `{kv}` is not KEY=VALUE", args[k])));
+            let bad = format!("`{}`: `{value}` is not a value of that kind", args[k]);
+            extra.push(match args[k].as_str() {
+                "--ipopt-num" => Opt::Num(key.into(), value.parse().unwrap_or_else(|_| fail(&bad))),
+                "--ipopt-int" => Opt::Int(key.into(), value.parse().unwrap_or_else(|_| fail(&bad))),
+                _ => Opt::Str(key.into(), value.into()),
+            });
+            k += 2;
         } else if args[k] == "--hs" || args[k] == "--no-sts" {
             k += 1;
         } else {
-            fail(&format!("unknown argument `{}` (expected {} --hs --no-sts)", args[k], known.join(" ")));
+            fail(&format!("unknown argument `{}` (expected {} --ipopt-num/--ipopt-int/--ipopt-str KEY=VALUE --hs --no-sts)", args[k], known.join(" ")));
         }
     }
     let scenarios = list(&args, "--scenarios").unwrap_or_else(|| SCENARIO_NAMES.iter().map(|s| s.to_string()).collect());
@@ -411,6 +448,10 @@ fn main() {
     let tolerance: Option<f64> = list(&args, "--tolerance").map(|v| {
         v[0].parse().ok().filter(|t: &f64| *t > 0.0 && *t < 1.0).unwrap_or_else(|| fail("`--tolerance`: a number in (0, 1)"))
     });
+    let log_dir: Option<String> = list(&args, "--log").map(|v| v.join(","));
+    if let Some(d) = &log_dir {
+        std::fs::create_dir_all(d).unwrap_or_else(|e| fail(&format!("`--log`: cannot create `{d}`: {e}")));
+    }
     let hs = args.iter().any(|a| a == "--hs");
     let sts_rows = !args.iter().any(|a| a == "--no-sts");
     if std::env::var("OPENBLAS_NUM_THREADS").ok().as_deref() != Some("1") {
@@ -420,6 +461,9 @@ fn main() {
     let (a, b, c) = ipopt::version();
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!("Ipopt {a}.{b}.{c} (linear solver MUMPS) against hipspine::nlp; {repeats} interleaved cold solves each, median wall time.");
+    if !extra.is_empty() {
+        println!("Ipopt options added to the mapped ones: {extra:?}");
+    }
     println!("Load average at start: {}", load.split_whitespace().take(3).collect::<Vec<_>>().join(" "));
 
     let mut rows = Vec::new();
@@ -447,7 +491,7 @@ fn main() {
                             None => nlp.clone(),
                             Some(t) => format!("{nlp}, tol {t:e}"),
                         };
-                        let mut row = compare(&label, tag, &mut make, &o, repeats);
+                        let mut row = compare(&label, tag, &mut make, &o, &extra, repeats, log_dir.as_deref());
                         row.sts = true;
                         row.group = format!("{method} @{n}");
                         rows.push(row);
@@ -458,9 +502,9 @@ fn main() {
     }
     if hs {
         let o = SolverOptions { tolerance: tolerance.unwrap_or(1e-8), ..SolverOptions::default() };
-        rows.push(compare("HS071", "defaults".into(), &mut |f| f(&Hs071), &o, repeats.max(21)));
-        rows.push(compare("HS071 f×1e4", "defaults".into(), &mut |f| f(&ScaledObjective(Hs071, 1e4)), &o, repeats.max(21)));
-        rows.push(compare("HS013", "defaults".into(), &mut |f| f(&Hs013), &o, repeats.max(21)));
+        rows.push(compare("HS071", "defaults".into(), &mut |f| f(&Hs071), &o, &extra, repeats.max(21), log_dir.as_deref()));
+        rows.push(compare("HS071 f×1e4", "defaults".into(), &mut |f| f(&ScaledObjective(Hs071, 1e4)), &o, &extra, repeats.max(21), log_dir.as_deref()));
+        rows.push(compare("HS013", "defaults".into(), &mut |f| f(&Hs013), &o, &extra, repeats.max(21), log_dir.as_deref()));
     }
 
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
@@ -561,12 +605,12 @@ mod tests {
     #[test]
     fn ipopt_solves_hs071_through_our_callbacks_with_both_option_sets() {
         for o in [SolverOptions::default(), sts_nlp_options(&StsSettings::default())] {
-            let r = theirs(&Hs071, &ipopt_options(&o));
+            let r = theirs(&Hs071, &ipopt_options(&o, &[]));
             assert!(r.converged, "{}", r.status);
             assert!((r.objective - 17.0140173).abs() < 1e-6 * 17.0, "{}", r.objective);
             assert!(r.eval_ms > 0.0);
         }
-        let x = ipopt::solve(&Hs071, &ipopt_options(&SolverOptions::default())).unwrap().x;
+        let x = ipopt::solve(&Hs071, &ipopt_options(&SolverOptions::default(), &[])).unwrap().x;
         for (a, b) in x.iter().zip([1.0, 4.7429994, 3.8211503, 1.3794082]) {
             assert!((a - b).abs() < 1e-6, "{x:?}");
         }
@@ -576,7 +620,7 @@ mod tests {
     /// same minimiser), and HS013's derivatives are right (its minimiser (1, 0)).
     #[test]
     fn the_extra_test_problems_have_their_published_answers() {
-        let o = ipopt_options(&SolverOptions::default());
+        let o = ipopt_options(&SolverOptions::default(), &[]);
         let r = ipopt::solve(&ScaledObjective(Hs071, 1e4), &o).unwrap();
         assert!(ipopt::converged(r.status));
         assert!((r.objective - 17.0140173e4).abs() < 1e-6 * 17.0e4, "{}", r.objective);
@@ -588,7 +632,7 @@ mod tests {
     /// A refused option is an error naming it, not a silent default.
     #[test]
     fn a_refused_option_is_reported() {
-        let e = ipopt::solve(&Hs071, &[Opt::Num("no_such_option", 1.0)]).unwrap_err();
+        let e = ipopt::solve(&Hs071, &[Opt::Num("no_such_option".into(), 1.0)]).unwrap_err();
         assert!(e.contains("no_such_option"), "{e}");
     }
 
