@@ -9,13 +9,14 @@
 //!
 //! `ipopt-compare [--scenarios normal,stiff,…] [--grids 25,50,100]
 //! [--methods trapezoid,hermite-simpson] [--nlp sts,defaults] [--repeats 5] [--tolerance T]
-//! [--ipopt-num|--ipopt-int|--ipopt-str KEY=VALUE]… [--log DIR] [--hs] [--no-sts]`
+//! [--mu monotone,adaptive,adaptive-probing] [--ipopt-num|--ipopt-int|--ipopt-str KEY=VALUE]…
+//! [--log DIR] [--hs] [--no-sts]`
 
 mod ipopt;
 
 use hipspine::collocation::Transcription;
 use hipspine::nlp::problems::Hs071;
-use hipspine::nlp::{NlpProblem, NlpSolver, SolverOptions, SolverStatus};
+use hipspine::nlp::{MuGlobalization, MuOracle, MuStrategy, NlpProblem, NlpSolver, SolverOptions, SolverStatus};
 use hipspine::sts::{build_problem, sts_nlp_options, Scenario, StsSettings, SCENARIO_NAMES};
 use ipopt::Opt;
 use std::cell::Cell;
@@ -31,7 +32,6 @@ fn ipopt_options(o: &SolverOptions, extra: &[Opt]) -> Vec<Opt> {
         Opt::Int("print_level".into(), 0),
         Opt::Str("linear_solver".into(), "mumps".into()),
         Opt::Str("hessian_approximation".into(), "exact".into()),
-        Opt::Str("mu_strategy".into(), "monotone".into()),
         Opt::Num("tol".into(), o.tolerance),
         Opt::Num("constr_viol_tol".into(), o.constraint_tolerance),
         Opt::Num("dual_inf_tol".into(), o.dual_tolerance),
@@ -55,6 +55,40 @@ fn ipopt_options(o: &SolverOptions, extra: &[Opt]) -> Vec<Opt> {
         v.push(Opt::Num("nlp_scaling_max_gradient".into(), o.scaling_max_gradient));
     } else {
         v.push(Opt::Str("nlp_scaling_method".into(), "none".into()));
+    }
+    match o.mu_strategy {
+        MuStrategy::Monotone => v.push(Opt::Str("mu_strategy".into(), "monotone".into())),
+        MuStrategy::Adaptive => {
+            let a = &o.adaptive_mu;
+            v.push(Opt::Str("mu_strategy".into(), "adaptive".into()));
+            v.push(Opt::Str(
+                "mu_oracle".into(),
+                match a.oracle {
+                    MuOracle::Probing => "probing",
+                    MuOracle::QualityFunction => "quality-function",
+                }
+                .into(),
+            ));
+            v.push(Opt::Str(
+                "adaptive_mu_globalization".into(),
+                match a.globalization {
+                    MuGlobalization::KktError => "kkt-error",
+                    MuGlobalization::ObjConstrFilter => "obj-constr-filter",
+                    MuGlobalization::Never => "never-monotone-mode",
+                }
+                .into(),
+            ));
+            v.push(Opt::Num("mu_max_fact".into(), a.mu_max_fact));
+            if let Some(m) = a.mu_max {
+                v.push(Opt::Num("mu_max".into(), m));
+            }
+            v.push(Opt::Num("sigma_max".into(), a.sigma_max));
+            v.push(Opt::Num("sigma_min".into(), a.sigma_min));
+            v.push(Opt::Int("adaptive_mu_kkterror_red_iters".into(), a.kkt_error_iterations as i32));
+            v.push(Opt::Num("adaptive_mu_kkterror_red_fact".into(), a.kkt_error_reduction));
+            v.push(Opt::Num("adaptive_mu_monotone_init_factor".into(), a.monotone_init_factor));
+            v.push(Opt::Int("quality_function_max_section_steps".into(), a.max_section_steps as i32));
+        }
     }
     v.extend(extra.iter().cloned());
     v
@@ -392,7 +426,7 @@ fn fail(msg: &str) -> ! {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let known = ["--scenarios", "--grids", "--methods", "--nlp", "--repeats", "--tolerance", "--log"];
+    let known = ["--scenarios", "--grids", "--methods", "--nlp", "--repeats", "--tolerance", "--log", "--mu"];
     // Ipopt options added after the mapped ones (experiments, e.g. `--ipopt-num
     // soft_resto_pderror_reduction_factor=0`); they are printed with the results.
     let mut extra: Vec<Opt> = Vec::new();
@@ -441,6 +475,14 @@ fn main() {
             fail(&format!("`--nlp`: `{o}`: expected sts (sts::sts_nlp_options) or defaults (SolverOptions::default())"));
         }
     }
+    // The barrier update for both (ours `mu_strategy`/`adaptive_mu.oracle`, Ipopt's
+    // `mu_strategy`/`mu_oracle`), on top of each option set.
+    let mus: Vec<String> = list(&args, "--mu").unwrap_or_else(|| vec!["monotone".into()]);
+    for m in &mus {
+        if !["monotone", "adaptive", "adaptive-probing"].contains(&m.as_str()) {
+            fail(&format!("`--mu`: `{m}`: expected monotone, adaptive (quality function) or adaptive-probing"));
+        }
+    }
     let repeats: usize = list(&args, "--repeats")
         .map(|v| v[0].parse().ok().filter(|r| (1..=100).contains(r)).unwrap_or_else(|| fail("`--repeats`: 1–100")))
         .unwrap_or(5);
@@ -477,20 +519,28 @@ fn main() {
                     let problem = build_problem(&sc, &settings).unwrap_or_else(|e| fail(&e.to_string()));
                     problem.validate().unwrap_or_else(|e| fail(&e.to_string()));
                     let label = format!("{}{name}@{n}", if hermite { "HS:" } else { "" });
-                    for nlp in &nlps {
+                    for (nlp, mu) in nlps.iter().flat_map(|n| mus.iter().map(move |m| (n, m))) {
                         // As `SitToStand::solve_direct`: the options, with the settings' tolerance
                         // and iteration limit (5e-5, 500).
                         let base = if nlp == "sts" { sts_nlp_options(&settings) } else { SolverOptions::default() };
-                        let o = SolverOptions {
+                        let mut o = SolverOptions {
                             tolerance: tolerance.unwrap_or(settings.tolerance),
                             max_iterations: settings.max_iterations,
                             ..base
                         };
+                        if mu != "monotone" {
+                            o.mu_strategy = MuStrategy::Adaptive;
+                            o.adaptive_mu.oracle =
+                                if mu == "adaptive-probing" { MuOracle::Probing } else { MuOracle::QualityFunction };
+                        }
                         let mut make = |f: &mut dyn FnMut(&dyn NlpProblem)| f(&Transcription::new(&problem));
-                        let tag = match tolerance {
-                            None => nlp.clone(),
-                            Some(t) => format!("{nlp}, tol {t:e}"),
-                        };
+                        let mut tag = nlp.clone();
+                        if mu != "monotone" {
+                            tag = format!("{tag}, {mu}");
+                        }
+                        if let Some(t) = tolerance {
+                            tag = format!("{tag}, tol {t:e}");
+                        }
                         let mut row = compare(&label, tag, &mut make, &o, &extra, repeats, log_dir.as_deref());
                         row.sts = true;
                         row.group = format!("{method} @{n}");
@@ -627,6 +677,18 @@ mod tests {
         let r = ipopt::solve(&Hs013, &o).unwrap();
         assert!(ipopt::converged(r.status));
         assert!((r.x[0] - 1.0).abs() < 1e-2 && r.x[1].abs() < 1e-2, "{:?}", r.x);
+    }
+
+    /// The adaptive-μ options map onto options Ipopt accepts, and it solves HS071 with them.
+    #[test]
+    fn the_adaptive_mu_options_are_accepted_by_ipopt() {
+        for oracle in [MuOracle::QualityFunction, MuOracle::Probing] {
+            let mut o = SolverOptions { mu_strategy: MuStrategy::Adaptive, ..SolverOptions::default() };
+            o.adaptive_mu.oracle = oracle;
+            let r = ipopt::solve(&Hs071, &ipopt_options(&o, &[])).unwrap();
+            assert!(ipopt::converged(r.status));
+            assert!((r.objective - 17.0140173).abs() < 1e-6 * 17.0, "{}", r.objective);
+        }
     }
 
     /// A refused option is an error naming it, not a silent default.
