@@ -37,6 +37,8 @@ pub const PAPER_TABLE10: [PaperRow; 8] = [
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Table10Row {
     pub scenario: String,
+    /// The transcription of the motion solved (`--mesh`: "paper" or "converged").
+    pub mesh: crate::sts::Transcription,
     pub status: crate::sts::SolveStatus,
     /// Interior-point iterations of the sit-to-stand solve (every attempt counted).
     pub iterations: usize,
@@ -165,6 +167,7 @@ pub fn table10_row(solution: &StsSolution, implant: &Implant, paper: &PaperRow) 
     let aid = rec.min_aid_rad.to_degrees();
     Ok(Table10Row {
         scenario: r.scenario.name.clone(),
+        mesh: r.transcription,
         status: r.status,
         iterations: r.iterations,
         nlp_tolerance: r.nlp_tolerance,

@@ -225,11 +225,15 @@ impl TaskSettings {
         Scenario { duration_s, ..scenario.clone() }
     }
 
-    /// The sit-to-stand settings of `activity`: the low chair's seat replaces the sitting knee.
+    /// The sit-to-stand settings of `activity`: the low chair's seat replaces the sitting knee; the
+    /// activities other than the two rises are solved with the paper's transcription.
     pub fn settings_for(&self, activity: Activity, settings: &StsSettings) -> StsSettings {
+        // the converged transcription (`sts::Transcription`) was measured on the rise only: the
+        // lowering and the reaches keep the paper's
         match activity {
             Activity::LowChair => StsSettings { sitting_knee_deg: self.low_chair_knee_deg, ..settings.clone() },
-            _ => settings.clone(),
+            Activity::SitToStand => settings.clone(),
+            _ => StsSettings { transcription: crate::sts::Transcription::Paper, ..settings.clone() },
         }
     }
 }

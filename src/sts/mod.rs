@@ -22,7 +22,7 @@ pub mod scenario;
 use std::collections::BTreeMap;
 
 pub use problem::StsFunctions;
-pub use scenario::{Scenario, StsSettings, DEFAULT_JOINT_STRENGTH_NM, DEFAULT_SITTING_KNEE_DEG, SCENARIO_NAMES, SEGMENTS_RANGE};
+pub use scenario::{Scenario, StsSettings, Transcription, CONVERGED_NLP_TOLERANCE, DEFAULT_JOINT_STRENGTH_NM, DEFAULT_SITTING_KNEE_DEG, SCENARIO_NAMES, SEGMENTS_RANGE};
 
 use crate::collocation::{
     Bounds, BoxBounds, CollocationOptions, CollocationSolver, Guess, HessianMode, Interval, Method, OcpProblem,
@@ -31,7 +31,7 @@ use crate::collocation::{
 use crate::error::InputError;
 use crate::model::anthropometry::{FUSED_HALF_RANGE_DEG, JOINT_RANGE_DEG};
 use crate::model::{forward_dynamics, kinematics, Model, FIRST_LUMBAR_JOINT, JOINT_NAMES, N_JOINTS};
-use crate::nlp::{IterationInfo, SolverOptions, SolverStatus};
+use crate::nlp::{IterationInfo, MuStrategy, SolverOptions, SolverStatus};
 use crate::spine::{bisect, LumbarLevel, SpineCondition};
 use problem::*;
 
@@ -67,6 +67,22 @@ pub const STALL_ARMED_FROM: usize = 10;
 /// Measured on the eight scenarios on 25 segments: 6–23 iterations (fusion-L4-L3-L2
 /// does not converge in 100 and keeps its 1e-4 cold solution).
 pub const POLISH_ITERATIONS: usize = 60;
+
+/// Iteration cap of a first cold attempt with [`Transcription::Converged`] (one run to the
+/// tight tolerance, no polish). Measured on the eight Table 10 spines at 25 segments: 62–131
+/// iterations cold (stiff 131, fusion-S1-L5-L4 116) and 52–145 after a stiffness step of +0.1;
+/// the paper's cap of 100 stopped two of them, and the grid continuation that followed gave the
+/// stiff spine another answer (docs/sit-to-stand.md, "The converged mesh in the planner").
+pub const CONVERGED_COLD_ATTEMPT_ITERATIONS: usize = 200;
+
+/// The iteration cap of a first cold attempt (and of each neighbouring grid and continuation)
+/// of [`SitToStand::solve`] with `settings`' transcription.
+pub fn cold_attempt_iterations(settings: &StsSettings) -> usize {
+    match settings.transcription {
+        Transcription::Paper => COLD_ATTEMPT_ITERATIONS,
+        Transcription::Converged => CONVERGED_COLD_ATTEMPT_ITERATIONS,
+    }
+}
 
 /// The sitting posture q (rad) of `settings` for `model`: ankle and knee as set; the lumbar levels
 /// at [`sitting_lumbar_flexion`]; hip flexion such that the thorax leans back by
@@ -325,13 +341,14 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
     b.boundary_constraint = BoxBounds { lower: vec![model.feet.heel_x_m], upper: vec![model.feet.toe_x_m] };
 
     let guess = smooth_guess(&q_sit, &q_stand, t_final, nf, settings.seat_off_fraction, weight_n);
+    let converged = settings.transcription == Transcription::Converged;
     let options = CollocationOptions {
-        method: if settings.hermite_simpson { Method::HermiteSimpson } else { Method::Trapezoidal },
+        method: if settings.hermite_simpson || converged { Method::HermiteSimpson } else { Method::Trapezoidal },
         segments: scenario.segments,
-        hessian: HessianMode::GaussNewton,
+        hessian: if converged { HessianMode::GaussNewtonConstraints } else { HessianMode::GaussNewton },
         curvature_threshold: CollocationOptions::default().curvature_threshold,
         jump_quadrature: false,
-        junctions: false,
+        junctions: converged,
         nlp: sts_nlp_options(settings),
     };
     Ok(OcpProblem { functions, bounds: b, guess, options })
@@ -349,7 +366,7 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
 /// in 15 of the 80 trapezoid cases, so these settings stay.
 pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
     SolverOptions {
-        tolerance: settings.tolerance,
+        tolerance: settings.nlp_tolerance(),
         max_iterations: settings.max_iterations,
         max_soc: 1,
         soc_corrected_multipliers: false,
@@ -513,6 +530,10 @@ pub fn status_name(status: &SolverStatus) -> SolveStatus {
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct StsResult {
     pub scenario: Scenario,
+    /// The transcription solved ([`Transcription`]); left out of the JSON when it is the
+    /// paper's, so a default result serialises as before.
+    #[serde(default, skip_serializing_if = "Transcription::is_paper")]
+    pub transcription: Transcription,
     pub status: SolveStatus,
     pub iterations: usize,
     /// The NLP tolerance the reported solution meets (the settings' `tolerance`, or the cold
@@ -669,11 +690,10 @@ impl SitToStand {
     /// converge, the cold solution is returned and `StsResult::nlp_tolerance` says which tolerance
     /// it meets.
     pub fn solve(&mut self, scenario: &Scenario, settings: &StsSettings) -> Result<StsSolution, InputError> {
-        let cold_tolerance = settings.cold_tolerance.max(settings.tolerance);
-        let cold_settings = StsSettings { tolerance: cold_tolerance, ..settings.clone() };
-        let cold = self.solve_cold_phase(scenario, &cold_settings)?;
+        let cold_tolerance = settings.cold_nlp_tolerance();
+        let cold = self.solve_cold_phase(scenario, settings, cold_tolerance)?;
         let spent = cold.result.iterations;
-        if !cold.result.status.is_converged() || settings.tolerance >= cold_tolerance || spent >= settings.max_iterations {
+        if !cold.result.status.is_converged() || settings.nlp_tolerance() >= cold_tolerance || spent >= settings.max_iterations {
             return Ok(cold);
         }
         let mut problem = self.build(scenario, settings)?;
@@ -684,7 +704,7 @@ impl SitToStand {
         polished.iterations += spent;
         if polished.status == SolverStatus::Solved {
             problem.options.nlp.max_iterations = settings.max_iterations;
-            let mut sol = finish(scenario, problem, polished);
+            let mut sol = finish(scenario, settings, problem, polished);
             sol.attempts = attempts;
             return Ok(sol);
         }
@@ -694,14 +714,40 @@ impl SitToStand {
         Ok(cold)
     }
 
-    /// The cold phase of [`Self::solve`] at `settings.tolerance`.
-    fn solve_cold_phase(&mut self, scenario: &Scenario, settings: &StsSettings) -> Result<StsSolution, InputError> {
-        let mut problem = self.build(scenario, settings)?;
+    /// The cold phase of [`Self::solve`] at the NLP tolerance `tolerance`.
+    fn solve_cold_phase(&mut self, scenario: &Scenario, settings: &StsSettings, tolerance: f64) -> Result<StsSolution, InputError> {
+        let build = |sts: &Self, sc: &Scenario| -> Result<OcpProblem<StsFunctions>, InputError> {
+            let mut p = sts.build(sc, settings)?;
+            p.options.nlp.tolerance = tolerance;
+            Ok(p)
+        };
+        let mut problem = build(self, scenario)?;
         let budget = settings.max_iterations;
-        problem.options.nlp.max_iterations = budget.min(COLD_ATTEMPT_ITERATIONS);
+        let cap = cold_attempt_iterations(settings);
+        problem.options.nlp.max_iterations = budget.min(cap);
         let first = self.run_with(&problem, None, true)?;
         let mut attempts = vec![SolveAttempt::of("cold", &problem, &first)];
         let mut spent = first.iterations;
+        if first.status != SolverStatus::Solved && settings.transcription == Transcription::Converged && spent < budget {
+            // the converged transcription's cold run can end in a cycle near the optimum (one
+            // spine of the eight, fused-stiff-S1-L5-L4: three iterates repeating at μ = 1e-7,
+            // dual infeasibility 3.5e-6 … 1.8e-2, to the iteration limit); a primal–dual restart
+            // from its last iterate with the adaptive barrier update finishes it (103
+            // iterations), where a monotone restart cycles on. docs/sit-to-stand.md.
+            let mut rescue = problem.clone();
+            rescue.options.nlp.mu_strategy = MuStrategy::Adaptive;
+            rescue.options.nlp.max_iterations = budget - spent;
+            let mut ocp = self.run(&rescue, Some(&first))?;
+            attempts.push(SolveAttempt::of("adaptive-mu restart", &rescue, &ocp));
+            spent += ocp.iterations;
+            if ocp.status == SolverStatus::Solved {
+                ocp.iterations = spent;
+                problem.options.nlp.max_iterations = budget;
+                let mut sol = finish(scenario, settings, problem, ocp);
+                sol.attempts = attempts;
+                return Ok(sol);
+            }
+        }
         let n = scenario.segments;
         let neighbours = [(n * 6 / 5).max(n + 1), (n * 4 / 5).max(SEGMENTS_RANGE.0)];
         if first.status != SolverStatus::Solved {
@@ -709,20 +755,20 @@ impl SitToStand {
                 if spent >= budget {
                     break;
                 }
-                let mut near = self.build(&Scenario { segments: m, ..scenario.clone() }, settings)?;
-                near.options.nlp.max_iterations = (budget - spent).min(COLD_ATTEMPT_ITERATIONS);
+                let mut near = build(self, &Scenario { segments: m, ..scenario.clone() })?;
+                near.options.nlp.max_iterations = (budget - spent).min(cap);
                 let near_ocp = self.run(&near, None)?;
                 attempts.push(SolveAttempt::of("neighbour grid", &near, &near_ocp));
                 spent += near_ocp.iterations;
                 if near_ocp.status == SolverStatus::Solved && spent < budget {
-                    problem.options.nlp.max_iterations = (budget - spent).min(COLD_ATTEMPT_ITERATIONS);
+                    problem.options.nlp.max_iterations = (budget - spent).min(cap);
                     let mut ocp = self.run(&problem, Some(&near_ocp))?;
                     attempts.push(SolveAttempt::of("continuation", &problem, &ocp));
                     spent += ocp.iterations;
                     if ocp.status == SolverStatus::Solved {
                         ocp.iterations = spent;
                         problem.options.nlp.max_iterations = budget;
-                        let mut sol = finish(scenario, problem, ocp);
+                        let mut sol = finish(scenario, settings, problem, ocp);
                         sol.attempts = attempts;
                         return Ok(sol);
                     }
@@ -730,7 +776,7 @@ impl SitToStand {
             }
         }
         problem.options.nlp.max_iterations = budget;
-        let mut sol = finish(scenario, problem, first);
+        let mut sol = finish(scenario, settings, problem, first);
         sol.result.iterations = spent;
         // the first attempt's status as recorded ("stalled" when the stall detector stopped it)
         sol.result.status = attempts[0].status;
@@ -752,11 +798,11 @@ impl SitToStand {
     ) -> Result<StsSolution, InputError> {
         let mut problem = self.build(scenario, settings)?;
         if let Some(o) = nlp {
-            problem.options.nlp = SolverOptions { tolerance: settings.tolerance, max_iterations: settings.max_iterations, ..o };
+            problem.options.nlp = SolverOptions { tolerance: settings.nlp_tolerance(), max_iterations: settings.max_iterations, ..o };
         }
         let ocp = self.run(&problem, None)?;
         let attempt = SolveAttempt::of("direct", &problem, &ocp);
-        let mut sol = finish(scenario, problem, ocp);
+        let mut sol = finish(scenario, settings, problem, ocp);
         sol.attempts = vec![attempt];
         Ok(sol)
     }
@@ -828,7 +874,7 @@ impl SitToStand {
             self.run(&problem, None)?
         };
         let attempt = SolveAttempt::of("warm", &problem, &ocp);
-        let mut sol = finish(scenario, problem, ocp);
+        let mut sol = finish(scenario, settings, problem, ocp);
         sol.attempts = vec![attempt];
         Ok(sol)
     }
@@ -838,7 +884,7 @@ fn deg(v: f64) -> f64 {
     v.to_degrees()
 }
 
-fn finish(scenario: &Scenario, problem: OcpProblem<StsFunctions>, ocp: OcpSolution) -> StsSolution {
+fn finish(scenario: &Scenario, settings: &StsSettings, problem: OcpProblem<StsFunctions>, ocp: OcpSolution) -> StsSolution {
     let f = &problem.functions;
     let m = &f.model;
     let np = ocp.time.len();
@@ -848,6 +894,7 @@ fn finish(scenario: &Scenario, problem: OcpProblem<StsFunctions>, ocp: OcpSoluti
     let mut torques = vec![vec![0.0; np]; N];
     let mut r = StsResult {
         scenario: scenario.clone(),
+        transcription: settings.transcription,
         status: status_name(&ocp.status),
         iterations: ocp.iterations,
         nlp_tolerance: (ocp.status == SolverStatus::Solved).then_some(problem.options.nlp.tolerance),

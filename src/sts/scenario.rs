@@ -170,6 +170,62 @@ pub struct StsSettings {
     pub cold_tolerance: f64,
     /// NLP iteration limit.
     pub max_iterations: usize,
+    /// How the motion is transcribed into an NLP ([`Transcription`]): the paper's coarse
+    /// trapezoid (the default) or the mesh-converged configuration. Absent from old JSON (it
+    /// reads as [`Transcription::Paper`]) and left out of the JSON when it is the default, so
+    /// settings written before it serialise as before.
+    #[serde(default, skip_serializing_if = "Transcription::is_paper")]
+    pub transcription: Transcription,
+}
+
+/// The transcription of the sit-to-stand into an NLP: collocation method, grid split,
+/// Hessian approximation and NLP tolerance, chosen together (`build_problem` maps it; the
+/// number of segments stays the scenario's).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Transcription {
+    /// The paper's: the settings' method (`hermite_simpson`, trapezoidal by default) on a uniform
+    /// grid, the Gauss–Newton Hessian, the settings' tolerances (cold 1e-4, polished to 5e-5).
+    /// On the default 25 segments the peak hip flexion is about 5.6° and the recommended
+    /// anteversion about 2.4° below the converged answer (normal spine, docs/sit-to-stand.md).
+    #[default]
+    Paper,
+    /// Mesh-converged on 25 segments (docs/sit-to-stand.md, "Junctions, and the NLP tolerance"):
+    /// Hermite–Simpson, the grid split at seat contact and seat-off into phases
+    /// (`CollocationOptions::junctions`), the Gauss–Newton Hessian plus the constraints'
+    /// curvature (`HessianMode::GaussNewtonConstraints`), NLP tolerance
+    /// [`CONVERGED_NLP_TOLERANCE`] (or the settings' when tighter), one cold run to it.
+    Converged,
+}
+
+/// The NLP tolerance of [`Transcription::Converged`]: 1e-6 was measured tight enough (the
+/// normal spine's peak hip flexion 104.43° on 25 and 50 segments, 104.45–104.47° at 1e-7;
+/// 1e-5 is not, 104.32°/104.15°), docs/sit-to-stand.md.
+pub const CONVERGED_NLP_TOLERANCE: f64 = 1e-6;
+
+impl Transcription {
+    /// Both, in the order the page and the CLI list them.
+    pub const ALL: [Transcription; 2] = [Transcription::Paper, Transcription::Converged];
+
+    /// The stable word (its serde name): the request's `motion.mesh`, the CLI's `--mesh`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Transcription::Paper => "paper",
+            Transcription::Converged => "converged",
+        }
+    }
+
+    /// The transcription called `name` (the error names `field` and the accepted words).
+    pub fn parse(field: &str, name: &str) -> Result<Transcription, InputError> {
+        Transcription::ALL.into_iter().find(|t| t.name() == name.trim()).ok_or_else(|| {
+            let words: Vec<&str> = Transcription::ALL.iter().map(|t| t.name()).collect();
+            InputError::new(field, format!("must be one of {}, got `{name}`", words.join(", ")))
+        })
+    }
+
+    pub fn is_paper(&self) -> bool {
+        *self == Transcription::Paper
+    }
 }
 
 /// Accepted thorax recline seated against standing (deg). The default posture's is 1.7° (Endo
@@ -252,6 +308,7 @@ impl Default for StsSettings {
             tolerance: 5e-5,
             cold_tolerance: 1e-4,
             max_iterations: 500,
+            transcription: Transcription::Paper,
         }
     }
 }
@@ -263,6 +320,25 @@ impl StsSettings {
         let s = StsSettings { sitting_knee_deg, ..StsSettings::default() };
         s.validate()?;
         Ok(s)
+    }
+
+    /// The NLP tolerance of the reported solution: `tolerance`, or with
+    /// [`Transcription::Converged`] at most [`CONVERGED_NLP_TOLERANCE`].
+    pub fn nlp_tolerance(&self) -> f64 {
+        match self.transcription {
+            Transcription::Paper => self.tolerance,
+            Transcription::Converged => self.tolerance.min(CONVERGED_NLP_TOLERANCE),
+        }
+    }
+
+    /// The NLP tolerance of the cold phase of `SitToStand::solve`: `cold_tolerance` (never
+    /// below [`Self::nlp_tolerance`]); with [`Transcription::Converged`] the reported tolerance
+    /// itself (one cold run, no polish).
+    pub fn cold_nlp_tolerance(&self) -> f64 {
+        match self.transcription {
+            Transcription::Paper => self.cold_tolerance.max(self.tolerance),
+            Transcription::Converged => self.nlp_tolerance(),
+        }
     }
 
     pub fn validate(&self) -> Result<(), InputError> {
