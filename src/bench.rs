@@ -219,3 +219,65 @@ fn activity_cold_and_warm(
     }
     (median(cold), median(warm), notes)
 }
+
+/// [`run`], then for each transcription of `meshes` other than the paper's (the one [`run`]
+/// times) the sit-to-stand cold solve, the warm re-solve after a stiffness step of +0.1 and (with
+/// `include_table10`) Table 10 again, named "… (converged mesh)": both meshes side by side in one
+/// run (`hipspine bench --mesh converged`).
+pub fn run_with_meshes(now: &dyn Fn() -> f64, include_table10: bool, meshes: &[crate::sts::Transcription]) -> Vec<Timing> {
+    let mut out = run(now, include_table10);
+    for &t in meshes.iter().filter(|t| !t.is_paper()) {
+        let settings = StsSettings { transcription: t, ..StsSettings::default() };
+        let suffix = format!(" ({} mesh)", t.name());
+        let normal = Scenario::named("normal").expect("built in");
+        let stiffer = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..normal.clone() };
+        let (mut cold, mut warm) = (Vec::new(), Vec::new());
+        let (mut cold_it, mut warm_it, mut status, mut peak) = (0, 0, String::new(), (0.0, 0.0));
+        for _ in 0..3 {
+            let mut sts = SitToStand::new();
+            let t0 = now();
+            let c = sts.solve(&normal, &settings).expect("valid scenario");
+            cold.push(now() - t0);
+            let t0 = now();
+            let w = sts.solve_warm(&stiffer, &settings, &c).expect("valid scenario");
+            warm.push(now() - t0);
+            cold_it = c.result.iterations;
+            warm_it = w.result.iterations;
+            status = format!("{} / {}", c.result.status, w.result.status);
+            peak = (c.result.peak_hip_flexion_deg, w.result.peak_hip_flexion_deg);
+        }
+        out.push(Timing {
+            name: format!("sit-to-stand normal, cold{suffix}"),
+            median_ms: median(cold),
+            note: format!("{cold_it} iterations ({status}), peak hip flexion {:.2}°", peak.0),
+        });
+        out.push(Timing {
+            name: format!("sit-to-stand, warm after stiffness +0.1{suffix}"),
+            median_ms: median(warm),
+            note: format!("{warm_it} iterations, peak hip flexion {:.2}°", peak.1),
+        });
+        if include_table10 {
+            let threads = crate::table10::default_threads();
+            let mut runs = vec![1];
+            if threads > 1 {
+                runs.push(threads);
+            }
+            for n in runs {
+                let t0 = now();
+                let table = crate::table10::reproduce_with_threads(&settings, &Implant::default(), None, n);
+                let ms = now() - t0;
+                let (ok, iterations) = table
+                    .as_ref()
+                    .map(|t| (t.rows.iter().filter(|r| r.status.is_converged()).count(), t.rows.iter().map(|r| r.iterations).sum::<usize>()))
+                    .unwrap_or((0, 0));
+                let threads = if n == 1 { "1 thread".to_string() } else { format!("{n} threads") };
+                out.push(Timing {
+                    name: format!("Table 10: eight scenarios solved and optimised, {threads}{suffix}"),
+                    median_ms: ms,
+                    note: format!("{ok}/8 converged, {iterations} iterations"),
+                });
+            }
+        }
+    }
+    out
+}

@@ -30,6 +30,7 @@ function readRequest() {
   }
   request.spine = request.spine || {};
   request.spine.fused = [...document.querySelectorAll('input[name=fused]:checked')].map((c) => c.value);
+  if (window.requestExtras) window.requestExtras(request); // www/mesh.js: the choices that are not numbers
   return request;
 }
 
@@ -108,6 +109,7 @@ function buildControls(schema) {
     b.textContent = p.label;
     return b;
   }));
+  if (window.onControlsBuilt) window.onControlsBuilt(schema); // www/mesh.js builds its select
 }
 
 // [min, max] of a field's control: a field below another one (the neck below the head) may go

@@ -239,7 +239,15 @@ pub fn answer_text(
     let tolerance = sim.nlp_tolerance.map(|t| format!(" to a tolerance of {}", exponential(t))).unwrap_or_default();
     facts.push(Fact {
         id: "solver",
-        text: format!("Solver: {}{tolerance}, {took}, on {} collocation segments.", sim.status, sim.segments),
+        text: format!(
+            "Solver: {}{tolerance}, {took}, on {} collocation segments{}.",
+            sim.status,
+            sim.segments,
+            match sim.mesh {
+                crate::sts::Transcription::Paper => "",
+                crate::sts::Transcription::Converged => " (converged mesh: Hermite–Simpson, split at seat-off)",
+            }
+        ),
         bad: !sim.converged,
     });
 

@@ -19,6 +19,7 @@ pub mod request;
 pub mod schema;
 mod schema_radiograph;
 pub mod schema_activity;
+pub mod schema_mesh;
 pub mod schema_placement;
 pub mod session;
 

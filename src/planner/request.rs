@@ -149,6 +149,19 @@ pub struct MotionInput {
     /// fixed at 100° and reads as [`LEGACY_SITTING_KNEE_DEG`], so it still means what it meant.
     #[serde(default = "legacy_sitting_knee_deg")]
     pub sitting_knee_deg: f64,
+    /// The transcription (`super::schema_mesh`: "paper" or "converged"). A request without it
+    /// reads as the paper's, and the paper's is left out of the JSON, so requests and exports
+    /// written before it serialise as before.
+    #[serde(default = "default_mesh", skip_serializing_if = "is_default_mesh")]
+    pub mesh: String,
+}
+
+fn default_mesh() -> String {
+    crate::sts::Transcription::default().name().to_string()
+}
+
+fn is_default_mesh(mesh: &String) -> bool {
+    *mesh == default_mesh()
 }
 
 /// The seat of requests written before the seat was an input (knee 100°, thigh horizontal).
@@ -182,7 +195,12 @@ impl Default for PlanRequest {
         PlanRequest {
             patient: PatientInput { height_cm: s.height_cm, mass_kg: s.mass_kg },
             spine: SpineInput { stiffness_factor: 1.0, fused: Vec::new() },
-            motion: MotionInput { duration_s: s.duration_s, segments: s.segments as f64, sitting_knee_deg: StsSettings::default().sitting_knee_deg },
+            motion: MotionInput {
+                duration_s: s.duration_s,
+                segments: s.segments as f64,
+                sitting_knee_deg: StsSettings::default().sitting_knee_deg,
+                mesh: default_mesh(),
+            },
             cup: CupRequest::default(),
             radiographs: Default::default(),
             activities: Default::default(),
@@ -191,9 +209,11 @@ impl Default for PlanRequest {
 }
 
 impl PlanRequest {
-    /// The sit-to-stand settings of this request (the seat), validated.
+    /// The sit-to-stand settings of this request (the seat and the mesh), validated (an unknown
+    /// mesh is refused under `mesh`, with the accepted words).
     pub fn settings(&self) -> Result<StsSettings, InputError> {
-        StsSettings::with_sitting_knee(self.motion.sitting_knee_deg)
+        let transcription = super::schema_mesh::mesh_choices().parse(&self.motion.mesh)?;
+        Ok(StsSettings { transcription, ..StsSettings::with_sitting_knee(self.motion.sitting_knee_deg)? })
     }
 
     /// The sit-to-stand scenario of this request, validated (every error names its field).

@@ -154,6 +154,8 @@ pub struct InputSchema {
     pub activities: super::schema_activity::ActivityChoices,
     /// The placement-error inputs (not part of a plan request; src/planner/schema_placement.rs).
     pub placement: super::schema_placement::PlacementSchema,
+    /// The transcription of the motion (`motion.mesh`, `--mesh`), src/planner/schema_mesh.rs.
+    pub mesh: super::schema_mesh::MeshChoices,
 }
 
 fn closed((min, max): (f64, f64)) -> Range {
@@ -262,6 +264,7 @@ impl InputSchema {
             stiff_delta_ss_deg: STIFF_DELTA_SACRAL_SLOPE_DEG,
             activities: super::schema_activity::activity_choices(),
             placement: super::schema_placement::placement_schema(),
+            mesh: super::schema_mesh::mesh_choices(),
         }
     }
 

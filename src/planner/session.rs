@@ -26,6 +26,8 @@ pub struct SimulationView {
     /// True when only the cup inputs changed and the previous motion was reused.
     pub reused_motion: bool,
     pub segments: usize,
+    /// The transcription solved (`motion.mesh`: "paper" or "converged").
+    pub mesh: crate::sts::Transcription,
     pub objective: f64,
     pub time_s: Vec<f64>,
     pub percent_motion: Vec<f64>,
@@ -266,7 +268,12 @@ impl PlannerSession {
         };
         if settings != self.settings {
             // a new seat: neither the last motion nor the normal reference applies; the last
-            // solution still serves as a warm start
+            // solution still serves as a warm start, unless the mesh changed (a solution of the
+            // other transcription would only be interpolated as a guess: solved cold instead)
+            if settings.transcription != self.settings.transcription {
+                self.anchor = None;
+                self.reference_anchor = None;
+            }
             self.settings = settings;
             self.last = None;
             self.reference = None;
@@ -329,6 +336,7 @@ impl PlannerSession {
             warm_started: warm,
             reused_motion: reuse,
             segments: scenario.segments,
+            mesh: self.settings.transcription,
             objective: result.objective,
             time_s: result.time_s.clone(),
             percent_motion: result.percent_motion.clone(),

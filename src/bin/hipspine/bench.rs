@@ -9,13 +9,17 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let as_json = args.flag("json");
     let detail = args.flag("detail");
     let table10 = !args.flag("no-table10");
+    // `--mesh converged`: the sit-to-stand and Table 10 timings again with that transcription,
+    // beside the paper's, in the same run
+    let schema = hipspine::planner::schema::InputSchema::current();
+    let mesh = crate::scenario_args::mesh_from_args(&args, &schema)?;
     args.finish()?;
     if as_json && detail {
         return Err("`--detail` prints text reports: give it without `--json`".into());
     }
     let t0 = Instant::now();
     let now = move || t0.elapsed().as_secs_f64() * 1e3;
-    let timings = hipspine::bench::run(&now, table10);
+    let timings = hipspine::bench::run_with_meshes(&now, table10, &[mesh]);
     if as_json {
         let map: serde_json::Map<String, serde_json::Value> =
             timings.iter().map(|t| (t.name.clone(), serde_json::json!(t.median_ms))).collect();

@@ -168,7 +168,7 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     if as_json {
         let mut v = serde_json::json!({
             "scenario": r.scenario.name, "scenario_inputs": r.scenario, "status": r.status,
-            "iterations": r.iterations, "nlp_tolerance": r.nlp_tolerance,
+            "iterations": r.iterations, "nlp_tolerance": r.nlp_tolerance, "mesh": r.transcription,
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "category": category.label_with_sacrum(),
             "delta_ss_deg": r.delta_ss_deg, "peak_hip_flexion_deg": r.peak_hip_flexion_deg,
@@ -282,7 +282,7 @@ fn optimize_cup_for_activities(
             .collect();
         let mut v = serde_json::json!({
             "activities": names, "scenario": scenario.name, "scenario_inputs": scenario, "status": status,
-            "sitting_knee_deg": settings.sitting_knee_deg, "task": task, "implant": implant_json(implant),
+            "sitting_knee_deg": settings.sitting_knee_deg, "mesh": settings.transcription, "task": task, "implant": implant_json(implant),
             "binding_activity": u.binding.activity,
             "binding": instant_json(&Some(u.binding.clone())),
             "binding_anterior": instant_json(&u.anterior),

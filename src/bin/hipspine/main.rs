@@ -77,6 +77,8 @@ MODEL_OPTIONS
   bench              Timings (median ms): inverse dynamics and its Jacobian, the NLP solver,
                      the sit-to-stand cold and warm, the cup analysis, Table 10.
                        --json  --detail (module reports)  --no-table10
+                       --mesh converged  the sit-to-stand and Table 10 again on that mesh, beside
+                                         the paper's, in the same run
   aid                θ_AID (Eq. 10) over the predicted motion for one cup orientation.
                      The cup is radiographic (Murray 1993); the default is the clinical one.
 AID_OPTIONS

@@ -3,7 +3,7 @@
 use crate::args::Args;
 use hipspine::planner::schema::{cli_help, InputSchema};
 use hipspine::spine::LumbarLevel;
-use hipspine::sts::{Scenario, StsSettings};
+use hipspine::sts::{Scenario, StsSettings, Transcription};
 
 /// The scenario options' lines of `hipspine --help`: the presets and the fused levels from the
 /// schema, each number's range and default from its field.
@@ -29,13 +29,33 @@ pub fn help(schema: &InputSchema) -> String {
     lines.push_str("                       (each number below overrides the scenario's)\n");
     let fields: Vec<&str> = schema.fields.iter().filter(|f| matches!(f.path, "patient" | "spine" | "motion")).map(|f| f.name).collect();
     lines.push_str(&cli_help(schema, &fields, 23));
+    lines.push_str(&mesh_help(schema, 23));
     lines
 }
 
-/// The sit-to-stand settings with the command line's overrides (the seat).
+/// The sit-to-stand settings with the command line's overrides (the seat, the mesh).
 pub fn settings_from_args(args: &Args, schema: &InputSchema) -> Result<StsSettings, String> {
     let knee = args.field(schema, "sitting_knee_deg", StsSettings::default().sitting_knee_deg)?;
-    StsSettings::with_sitting_knee(knee).map_err(|e| e.to_string())
+    let mut s = StsSettings::with_sitting_knee(knee).map_err(|e| e.to_string())?;
+    s.transcription = mesh_from_args(args, schema)?;
+    Ok(s)
+}
+
+/// `--mesh paper|converged` (the schema's `mesh` choice; the paper's when not given).
+pub fn mesh_from_args(args: &Args, schema: &InputSchema) -> Result<Transcription, String> {
+    let m = &schema.mesh;
+    let word = args.string(m.flag).unwrap_or_else(|| m.default.to_string());
+    m.parse(&word).map_err(|e| format!("`--{}` {}", m.flag, e.message))
+}
+
+/// The `--mesh` line of `hipspine --help`, from the schema.
+pub fn mesh_help(schema: &InputSchema, indent: usize) -> String {
+    let m = &schema.mesh;
+    let mut s = format!("{}--{} {}  {} (default {})\n", " ".repeat(indent), m.flag, m.words(), m.label, m.default);
+    for o in &m.options {
+        s += &format!("{}  {}: {}\n", " ".repeat(indent + 2), o.name, o.label);
+    }
+    s
 }
 
 /// A named scenario with any of its fields overridden by the command line.

@@ -1,0 +1,173 @@
+//! The converged transcription as a first-class choice (issue #17): `StsSettings::transcription`
+//! (`Transcription::Paper` by default, bit for bit today's; `Transcription::Converged` =
+//! Hermite–Simpson + junctions + the gn-constraints Hessian + NLP tolerance 1e-6), the wrapper
+//! (`SitToStand::solve`, `solve_warm`) giving the direct answer with it, and the planner's
+//! `motion.mesh` / the CLI's `--mesh`.
+
+use hipspine::collocation::{HessianMode, Method};
+use hipspine::planner::{PlanRequest, PlannerSession};
+use hipspine::nlp::{MuStrategy, SolverOptions};
+use hipspine::sts::{build_problem, sts_nlp_options, Scenario, SitToStand, StsSettings, Transcription, CONVERGED_NLP_TOLERANCE};
+
+fn converged() -> StsSettings {
+    StsSettings { transcription: Transcription::Converged, ..StsSettings::default() }
+}
+
+fn hipspine(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(args).output().expect("the CLI runs")
+}
+
+#[test]
+fn without_the_field_the_settings_and_the_solve_are_todays_bit_for_bit() {
+    // old JSON (no `transcription`) reads as the paper's, and the paper's is not written
+    let d = StsSettings::default();
+    let mut v = serde_json::to_value(&d).unwrap();
+    assert!(v.get("transcription").is_none(), "the default settings serialise as before");
+    v.as_object_mut().unwrap().remove("transcription");
+    let back: StsSettings = serde_json::from_value(v).unwrap();
+    assert_eq!(back, d);
+    assert_eq!(back.transcription, Transcription::Paper);
+    // the problem is today's: uniform trapezoid, Gauss–Newton, the settings' tolerance
+    let sc = Scenario::named("normal").unwrap();
+    let p = build_problem(&sc, &d).unwrap();
+    assert_eq!(p.options.method, Method::Trapezoidal);
+    assert_eq!(p.options.hessian, HessianMode::GaussNewton);
+    assert!(!p.options.junctions && !p.options.jump_quadrature);
+    assert_eq!(p.options.nlp.tolerance, d.tolerance);
+    // a request without `motion.mesh` plans what an explicit "paper" plans, to the last bit,
+    // and its JSON (request and result) has no new key
+    let mut req = serde_json::to_value(PlanRequest::default()).unwrap();
+    assert!(req["motion"].get("mesh").is_none());
+    req["motion"].as_object_mut().unwrap().remove("mesh");
+    let old: PlanRequest = serde_json::from_value(req).unwrap();
+    assert_eq!(old.settings().unwrap(), d);
+    let a = SitToStand::new().solve(&sc, &d).unwrap().result;
+    let b = SitToStand::new().solve(&sc, &StsSettings { transcription: Transcription::Paper, ..d.clone() }).unwrap().result;
+    let (ja, jb) = (serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+    assert_eq!(ja, jb);
+    assert!(!ja.contains("transcription"));
+    assert_eq!(a.status, "converged");
+}
+
+#[test]
+fn the_converged_transcription_is_hermite_simpson_with_junctions_gn_constraints_at_1e_6() {
+    let sc = Scenario::named("stiff").unwrap();
+    let s = converged();
+    let p = build_problem(&sc, &s).unwrap();
+    assert_eq!(p.options.method, Method::HermiteSimpson);
+    assert_eq!(p.options.hessian, HessianMode::GaussNewtonConstraints);
+    assert!(p.options.junctions);
+    assert!(!p.options.jump_quadrature);
+    assert_eq!(p.options.segments, 25, "the grid stays the scenario's");
+    assert_eq!(p.options.nlp.tolerance, CONVERGED_NLP_TOLERANCE);
+    assert_eq!(s.nlp_tolerance(), 1e-6);
+    // no separate looser cold phase: one run to 1e-6
+    assert_eq!(s.cold_nlp_tolerance(), 1e-6);
+    // a tighter tolerance of the settings is kept
+    assert_eq!(StsSettings { tolerance: 1e-8, ..s.clone() }.nlp_tolerance(), 1e-8);
+    // the word round-trips and an unknown one is refused by name with the accepted words
+    for t in Transcription::ALL {
+        assert_eq!(Transcription::parse("mesh", t.name()).unwrap(), t);
+        assert_eq!(serde_json::to_value(t).unwrap(), serde_json::json!(t.name()));
+    }
+    let e = Transcription::parse("mesh", "fine").unwrap_err();
+    assert_eq!(e.field, "mesh");
+    assert!(e.message.contains("paper") && e.message.contains("converged") && e.message.contains("fine"), "{}", e.message);
+}
+
+/// The wrapper's cold solve and a warm re-solve after a stiffness step of 0.1 against one direct
+/// cold run to the same tolerance, with the converged transcription.
+fn wrapper_matches_direct(names: &[&str]) {
+    let s = converged();
+    // one direct run; where the monotone barrier update cycles to the iteration limit
+    // (fused-stiff-S1-L5-L4), one direct run with the adaptive update
+    let direct_of = |sc: &Scenario| {
+        let d = SitToStand::new().solve_direct(sc, &s, None).unwrap().result;
+        if d.status.is_converged() {
+            return d;
+        }
+        let adaptive = SolverOptions { mu_strategy: MuStrategy::Adaptive, ..sts_nlp_options(&s) };
+        SitToStand::new().solve_direct(sc, &s, Some(adaptive)).unwrap().result
+    };
+    for name in names {
+        let sc = Scenario::named(name).unwrap();
+        let direct = direct_of(&sc);
+        let mut sts = SitToStand::new();
+        let cold = sts.solve(&sc, &s).unwrap();
+        assert_eq!(direct.status, "converged", "{name}: direct");
+        assert_eq!(cold.result.status, "converged", "{name}: cold {:?}", cold.attempts);
+        assert_eq!(cold.result.nlp_tolerance, Some(1e-6), "{name}");
+        assert_eq!(cold.result.transcription, Transcription::Converged);
+        let d = cold.result.peak_hip_flexion_deg - direct.peak_hip_flexion_deg;
+        assert!(d.abs() <= 0.05, "{name}: cold {} vs direct {} ({:?})", cold.result.peak_hip_flexion_deg, direct.peak_hip_flexion_deg, cold.attempts);
+        let stepped = Scenario { stiffness_factor: sc.stiffness_factor + 0.1, name: "custom".into(), ..sc.clone() };
+        let warm = sts.solve_warm(&stepped, &s, &cold).unwrap();
+        let direct_stepped = direct_of(&stepped);
+        assert_eq!(warm.result.status, "converged", "{name}+0.1: warm {:?}", warm.attempts);
+        assert_eq!(direct_stepped.status, "converged", "{name}+0.1: direct");
+        let d = warm.result.peak_hip_flexion_deg - direct_stepped.peak_hip_flexion_deg;
+        assert!(d.abs() <= 0.05, "{name}+0.1: warm {} vs direct {}", warm.result.peak_hip_flexion_deg, direct_stepped.peak_hip_flexion_deg);
+    }
+}
+
+#[test]
+fn with_the_converged_mesh_the_wrapper_gives_the_direct_answer_cold_and_warm() {
+    // the stiff spine is where the wrapper once gave another answer (103.45° against 105.34°,
+    // docs/sit-to-stand.md); normal and one fusion beside it. All eight:
+    // `cargo run --profile test --example converged_wrapper` (docs/sit-to-stand.md).
+    wrapper_matches_direct(&["normal", "stiff", "fusion-S1-L5-L4"]);
+}
+
+#[test]
+#[ignore = "slow: the other five Table 10 spines (run with --ignored)"]
+fn with_the_converged_mesh_the_wrapper_gives_the_direct_answer_on_the_other_five_spines() {
+    wrapper_matches_direct(&["fusion-L5-L4-L3", "fusion-L4-L3-L2", "fusion-S1-L5", "fusion-L3-L2", "fused-stiff-S1-L5-L4"]);
+}
+
+#[test]
+fn the_planner_takes_the_mesh_by_name_and_says_which_it_solved() {
+    let mut session = PlannerSession::new();
+    let clock = || 0.0;
+    let paper = session.plan(&PlanRequest::default(), &clock).unwrap();
+    let mut req = PlanRequest::default();
+    req.motion.mesh = "converged".into();
+    let conv = session.plan(&req, &clock).unwrap();
+    assert_eq!(paper.simulation.mesh, Transcription::Paper);
+    assert_eq!(conv.simulation.mesh, Transcription::Converged);
+    assert!(conv.simulation.converged, "{}", conv.simulation.message);
+    assert_eq!(conv.simulation.nlp_tolerance, Some(1e-6));
+    // the converged mesh raises the normal spine's peak hip flexion by about 5.6° (98.8 → 104.4)
+    let rise = conv.simulation.peak_hip_flexion_deg - paper.simulation.peak_hip_flexion_deg;
+    assert!(rise > 3.0, "paper {} converged {}", paper.simulation.peak_hip_flexion_deg, conv.simulation.peak_hip_flexion_deg);
+    let json = serde_json::to_value(&conv).unwrap();
+    assert_eq!(json["simulation"]["mesh"], "converged");
+    assert!(conv.answer.facts.iter().any(|f| f.id == "solver" && f.text.contains("converged mesh")));
+    // an unknown word is refused under `mesh`, naming the accepted ones
+    req.motion.mesh = "fine".into();
+    let e = req.validate().unwrap_err();
+    assert_eq!(e.field, "mesh");
+    assert!(e.message.contains("paper, converged"), "{}", e.message);
+    // the schema describes it once: field, section, flag, default, the two options
+    let schema = hipspine::planner::schema::InputSchema::current();
+    let m = &schema.mesh;
+    assert_eq!((m.name, m.path, m.section, m.flag, m.default), ("mesh", "motion", "advanced", "mesh", "paper"));
+    assert_eq!(m.options.iter().map(|o| o.name).collect::<Vec<_>>(), vec!["paper", "converged"]);
+}
+
+#[test]
+fn the_cli_reads_the_mesh_from_the_schema_and_says_which_it_solved() {
+    let help = String::from_utf8(hipspine(&["--help"]).stdout).unwrap();
+    assert!(help.contains("--mesh paper|converged"), "{help}");
+    let bad = hipspine(&["simulate", "--mesh", "fine"]);
+    assert!(!bad.status.success());
+    let err = String::from_utf8(bad.stderr).unwrap();
+    assert!(err.contains("--mesh") && err.contains("paper, converged") && err.contains("fine"), "{err}");
+    let out = hipspine(&["optimize-cup", "--mesh", "converged", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["mesh"], "converged");
+    assert!(v["peak_hip_flexion_deg"].as_f64().unwrap() > 103.0, "{}", v["peak_hip_flexion_deg"]);
+    let out = hipspine(&["optimize-cup", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["mesh"], "paper");
+}
