@@ -1,4 +1,5 @@
-// Page latency benchmark, in headless Chromium: `npm run bench:page`.
+// Page latency benchmark, in headless Chromium: `npm run bench:page` (`BENCH_HASH='#mesh=converged'`:
+// the page opened from that link, so on the converged mesh).
 // Prints: first full result after load; slider release -> redrawn plots (median of 20 moves);
 // the Lewinnek/AID map redraw; and the wasm side of `hipspine bench` next to the native one.
 import { execFileSync } from 'node:child_process';
@@ -40,7 +41,8 @@ const breakdownCount = (page) => page.evaluate(() => (window.hipspinePage.breakd
 const browser = await launch();
 try {
   const t0 = Date.now();
-  const s = await openPage(browser);
+  // BENCH_HASH='#mesh=converged': the same moves on the converged mesh (www/mesh.js)
+  const s = await openPage(browser, { hash: process.env.BENCH_HASH || '' });
   await s.page.waitForFunction(() => window.hipspinePage.solves >= 1, null, { timeout: 120000 });
   const firstResultMs = Date.now() - t0;
   const loadToResult = await s.page.evaluate(() => performance.now());

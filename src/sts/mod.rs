@@ -13,7 +13,9 @@
 //! ```
 //!
 //! Solved by direct collocation ([`crate::collocation`], trapezoidal by default, Hermite–Simpson
-//! selectable) with the Gauss–Newton Hessian; cold solves at 1e-4 polished to 5e-5. See `docs/sit-to-stand.md` for every modelling choice and source.
+//! selectable) with the Gauss–Newton Hessian; cold solves at 1e-4 polished to 5e-5. With
+//! [`Transcription::Converged`]: Hermite–Simpson with junctions at seat-off, the gn-constraints
+//! Hessian, one cold run to 1e-6. See `docs/sit-to-stand.md` for every modelling choice and source.
 
 pub mod compare;
 pub mod problem;
@@ -689,6 +691,11 @@ impl SitToStand {
     /// Numerics); the polished ones agree with 1e-8 solves to 0.1°. If the polish does not
     /// converge, the cold solution is returned and `StsResult::nlp_tolerance` says which tolerance
     /// it meets.
+    ///
+    /// With [`Transcription::Converged`] the cold phase runs straight to the final tolerance (no
+    /// polish; [`StsSettings::cold_nlp_tolerance`]), its first attempt capped at
+    /// [`CONVERGED_COLD_ATTEMPT_ITERATIONS`], and a first attempt that ends unconverged is
+    /// restarted primal–dual with the adaptive barrier update before any neighbouring grid.
     pub fn solve(&mut self, scenario: &Scenario, settings: &StsSettings) -> Result<StsSolution, InputError> {
         let cold_tolerance = settings.cold_nlp_tolerance();
         let cold = self.solve_cold_phase(scenario, settings, cold_tolerance)?;

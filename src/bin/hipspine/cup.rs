@@ -203,6 +203,9 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     }
     println!("{}", inputs_line(&implant, knee));
     println!("Motion: {}", motion_line(&r.scenario));
+    if !r.transcription.is_paper() {
+        println!("Mesh: {} (Hermite–Simpson, the grid split at seat-off, NLP tolerance 1e-6; docs/sit-to-stand.md)", r.transcription.name());
+    }
     let at = format!(" at {:.0} % of the motion ({} side)", rec.critical.percent_of_motion, rec.critical.side.name());
     print_recommendation("Recommended cup (Eq. 11", (lo, hi), &rec, &at, &[], &two);
     println!("Motion: peak hip flexion {:.1}°, ΔSS {:.1}°, ΔLL {:.1}°", r.peak_hip_flexion_deg, r.delta_ss_deg, r.delta_ll_deg);
@@ -539,6 +542,9 @@ pub fn run_table10(raw: &[String]) -> Result<(), String> {
     }
     println!("Table 10: optimal cup anteversion (Eq. 11, inclination 40–45°) and minimum AID, ours beside the paper's (°)");
     println!("{}", inputs_line(&implant, settings.sitting_knee_deg));
+    if !settings.transcription.is_paper() {
+        println!("Mesh: {} (Hermite–Simpson, the grid split at seat-off, NLP tolerance 1e-6; docs/sit-to-stand.md)", settings.transcription.name());
+    }
     println!(
         "{:<22} {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>8} {:>7} {:>6} | {:<14} {}",
         "scenario", "ant", "paper", "diff", "AID", "paper", "diff", "clin AID", "paper", "lit", "category", "status"

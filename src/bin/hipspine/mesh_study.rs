@@ -157,6 +157,9 @@ pub fn run(raw: &[String]) -> Result<(), String> {
             })?;
     }
     args.finish()?;
+    if !settings.transcription.is_paper() && methods.iter().any(|m| m != "hermite-simpson") {
+        return Err("`--mesh converged` is Hermite–Simpson: give it with `--methods hermite-simpson`".into());
+    }
     let mut rows = Vec::new();
     let mut sts = SitToStand::new();
     for method in &methods {
@@ -188,7 +191,8 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                         p.options.curvature_threshold = c;
                     }
                     p.options.jump_quadrature = jump_quadrature;
-                    p.options.junctions = junctions;
+                    // (`--mesh converged` has them on already)
+                    p.options.junctions |= junctions;
                     Ok(p)
                 };
                 let sol = if direct
