@@ -4,7 +4,7 @@
 //! after a stiffness step of +0.1 from the wrapper's solution, against a direct solve of the
 //! stepped spine.
 //!
-//! `cargo run --profile test --example converged_wrapper [converged|paper] [normal,stiff,…]`
+//! `cargo run --profile test --example converged_wrapper [converged|paper] [normal,stiff,…] [STIFFNESS]`
 
 use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription, SCENARIO_NAMES};
 use std::time::Instant;
@@ -29,6 +29,8 @@ fn main() {
         Some("paper") => Transcription::Paper,
         Some(o) => panic!("unknown transcription {o}"),
     };
+    // a third argument: the stiffness factor of every scenario (e.g. 2.0)
+    let stiffness: Option<f64> = args.get(2).map(|s| s.parse().expect("a stiffness factor"));
     let names: Vec<String> = match args.get(1) {
         Some(list) => list.split(',').map(str::to_string).collect(),
         None => SCENARIO_NAMES.iter().map(|s| s.to_string()).collect(),
@@ -37,8 +39,11 @@ fn main() {
     let mut worst_cold = 0.0f64;
     let mut worst_warm = 0.0f64;
     for name in &names {
-        let sc = Scenario::named(name).unwrap();
-        println!("{name} ({})", transcription.name());
+        let mut sc = Scenario::named(name).unwrap();
+        if let Some(k) = stiffness {
+            sc.stiffness_factor = k;
+        }
+        println!("{name} ({}, stiffness {})", transcription.name(), sc.stiffness_factor);
         let mut sts = SitToStand::new();
         let t = Instant::now();
         let direct = sts.solve_direct(&sc, &settings, None).unwrap();
