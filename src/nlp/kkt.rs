@@ -204,6 +204,13 @@ pub(crate) const DELTA_C_STATIC: f64 = 1e-8;
 /// regularised system; above this even against the factored (regularised) matrix, the
 /// factorisation is not trusted and the caller perturbs the matrix further.
 const RESIDUAL_RATIO_SINGULAR: f64 = 1e-5;
+/// Ipopt `min_refinement_steps`: every solve is refined at least once.
+const MIN_REFINEMENT_STEPS: usize = 1;
+/// Ipopt `residual_ratio_max`: refinement stops once Ipopt's residual ratio is below this.
+const RESIDUAL_RATIO_MAX: f64 = 1e-10;
+/// Ipopt `residual_improvement_factor`: refinement stops when a step reduces the residual by
+/// less than this factor.
+const RESIDUAL_IMPROVEMENT_FACTOR: f64 = 0.999999999;
 
 /// The KKT system `[W + Σ + δ_w I, Aᵀ; A, −δ_c I]` of the internal formulation, its
 /// factorisation with inertia correction (Wächter & Biegler 2006 §3.1, Algorithm IC) and the
@@ -334,34 +341,118 @@ impl<'a> KktSystem<'a> {
         r
     }
 
-    /// Iterative refinement of `x` (at most `max_refine` steps, each kept only if it reduces the
-    /// residual); returns the final residual ratio ‖r‖∞ / (‖b‖∞ + ‖K‖max·‖x‖∞).
+    /// Refines `x` against the matrix (without its −δ_c block if `remove_delta_c`), the
+    /// factorisation as preconditioner, for at most `max_refine` solves; returns the final
+    /// residual ratio ‖r‖∞ / (‖b‖∞ + ‖K‖max·‖x‖∞) (the singularity test's measure).
+    ///
+    /// Stopping follows Ipopt's iterative refinement (`PDFullSpaceSolver`): until Ipopt's
+    /// residual ratio ‖r‖∞ / (min(‖x‖∞, 10⁶‖b‖∞) + ‖b‖∞) is at most `residual_ratio_max` =
+    /// 1e-10, or a step no longer reduces the residual (`residual_improvement_factor`), or after
+    /// `max_refinement_steps`. Ipopt factorises the matrix itself (δ_c = 0, with pivoting), so
+    /// its refinement only cleans up rounding; ours has to remove the static δ_c, and plain
+    /// refinement (x ← x + K_δ⁻¹ r) does that by a factor ‖δ_c K_δ⁻¹ E‖ per step, which is near
+    /// 1 when the Jacobian rows of nearly active inequalities are nearly dependent (sit-to-stand
+    /// on 100 segments: 0.67–0.92 per step, leaving residuals of 1e-6–2e-5 in the constraint
+    /// rows, the size of the slacks there, and so a wrong fraction-to-the-boundary step). The
+    /// steps are therefore combined by GMRES (right-preconditioned by the factor, which
+    /// minimises ‖r‖₂ over the span of the same preconditioned residuals that plain refinement
+    /// adds up, so it is never worse in that norm): one solve and one product per step.
     fn refine(&mut self, rhs: &[f64], x: &mut Vec<f64>, delta_c: f64, remove_delta_c: bool) -> f64 {
         let bnorm = norm_inf(rhs);
         let ratio = |r: &[f64], x: &[f64], max_abs: f64| norm_inf(r) / (bnorm + max_abs * norm_inf(x)).max(1e-300);
-        let mut r = self.residual(rhs, x, delta_c, remove_delta_c);
-        let mut rnorm = norm_inf(&r);
-        for _ in 0..self.max_refine {
-            if !(rnorm > 1e-14 * bnorm.max(1.0)) {
-                break;
+        let ipopt_ratio = |r: &[f64], x: &[f64]| {
+            let den = norm_inf(x).min(1e6 * bnorm) + bnorm;
+            if den > 0.0 {
+                norm_inf(r) / den
+            } else {
+                norm_inf(r)
             }
-            let mut dx = r.clone();
-            self.factor.solve(&mut dx);
-            let xn: Vec<f64> = x.iter().zip(&dx).map(|(a, b)| a + b).collect();
-            let rn = self.residual(rhs, &xn, delta_c, remove_delta_c);
-            let rnn = norm_inf(&rn);
-            if !(rnn < rnorm) {
-                break;
-            }
-            let improved = rnn < 0.5 * rnorm;
-            *x = xn;
-            r = rn;
-            rnorm = rnn;
-            if !improved {
-                break;
-            }
+        };
+        let dim = rhs.len();
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(u, v)| u * v).sum::<f64>();
+        let x0 = x.clone();
+        let r0 = self.residual(rhs, &x0, delta_c, remove_delta_c);
+        let mut best_r = r0.clone();
+        let mut best_ratio = ipopt_ratio(&r0, &x0);
+        let beta = dot(&r0, &r0).sqrt();
+        if self.max_refine == 0 || !(beta > 0.0) {
+            return ratio(&best_r, x, self.max_abs);
         }
-        ratio(&r, x, self.max_abs)
+        // Arnoldi basis V (residual space), preconditioned directions Z = K_δ⁻¹ V, the
+        // Hessenberg matrix reduced by Givens rotations (cs, sn) to R, and g = Qᵀ β e₁.
+        let mut v: Vec<Vec<f64>> = vec![r0.iter().map(|a| a / beta).collect()];
+        let mut z: Vec<Vec<f64>> = Vec::new();
+        let mut r_cols: Vec<Vec<f64>> = Vec::new();
+        let (mut cs, mut sn): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+        let mut g = vec![beta];
+        let mut res_old = beta;
+        for k in 0..self.max_refine {
+            let mut zk = v[k].clone();
+            self.factor.solve(&mut zk);
+            if zk.iter().any(|a| !a.is_finite()) {
+                break;
+            }
+            // w = K₀ z_k (K₀: the matrix the residual is taken against).
+            let zero = vec![0.0; dim];
+            let mut w: Vec<f64> = self.residual(&zero, &zk, delta_c, remove_delta_c).iter().map(|a| -a).collect();
+            let mut h = vec![0.0; k + 2];
+            for i in 0..=k {
+                h[i] = dot(&w, &v[i]);
+                for (wj, vj) in w.iter_mut().zip(&v[i]) {
+                    *wj -= h[i] * vj;
+                }
+            }
+            h[k + 1] = dot(&w, &w).sqrt();
+            for i in 0..k {
+                let t = cs[i] * h[i] + sn[i] * h[i + 1];
+                h[i + 1] = -sn[i] * h[i] + cs[i] * h[i + 1];
+                h[i] = t;
+            }
+            let rho = h[k].hypot(h[k + 1]);
+            if !(rho > 0.0) {
+                break;
+            }
+            let (c, s_) = (h[k] / rho, h[k + 1] / rho);
+            cs.push(c);
+            sn.push(s_);
+            h[k] = rho;
+            let gk = g[k];
+            g[k] = c * gk;
+            g.push(-s_ * gk);
+            z.push(zk);
+            r_cols.push(h[..=k].to_vec());
+            // x_k = x₀ + Z y with R y = g (back substitution), and its true residual.
+            let mut y = g[..=k].to_vec();
+            for i in (0..=k).rev() {
+                for j in i + 1..=k {
+                    y[i] -= r_cols[j][i] * y[j];
+                }
+                y[i] /= r_cols[i][i];
+            }
+            let mut xk = x0.clone();
+            for (yj, zj) in y.iter().zip(&z) {
+                for (a, b) in xk.iter_mut().zip(zj) {
+                    *a += yj * b;
+                }
+            }
+            if xk.iter().any(|a| !a.is_finite()) {
+                break;
+            }
+            let rk = self.residual(rhs, &xk, delta_c, remove_delta_c);
+            let rat = ipopt_ratio(&rk, &xk);
+            if rat < best_ratio {
+                best_ratio = rat;
+                best_r = rk;
+                *x = xk;
+            }
+            let res = g[k + 1].abs();
+            if (k + 1 >= MIN_REFINEMENT_STEPS && !(best_ratio > RESIDUAL_RATIO_MAX)) || !(res < RESIDUAL_IMPROVEMENT_FACTOR * res_old) || !(h[k + 1] > 0.0) {
+                break;
+            }
+            res_old = res;
+            v.push(w.iter().map(|a| a / h[k + 1]).collect());
+        }
+        ratio(&best_r, x, self.max_abs)
     }
 
     /// Solves with the current factor, refining against the matrix without δ_c. If that
@@ -475,6 +566,45 @@ mod tests {
             bad[slot[0]] = -50.0;
             let inertia = f.factor(&p, &bad).unwrap();
             assert_eq!(inertia.negative, m + 1, "{threshold:?}");
+        }
+    }
+
+    /// The static δ_c is removed by refinement against the matrix without it. Two variables
+    /// pressed against their bounds (Σ = 1e9) and one equality row over both make
+    /// A (W + Σ)⁻¹ Aᵀ = 2e-9, below δ_c = 1e-8: a plain refinement step then shrinks the
+    /// residual by only δ_c / (δ_c + 2e-9) ≈ 0.83, and the old rule (stop when a step does not
+    /// halve it) returned y and the step of the near-active variables several times too small. The solve must
+    /// reach Ipopt's accuracy (residual ratio ≤ 1e-10) against the unperturbed matrix.
+    #[test]
+    fn refinement_removes_the_static_delta_c_when_it_converges_slowly() {
+        use crate::nlp::formulation::StructureKey;
+        let key = StructureKey {
+            n: 2,
+            m: 1,
+            jac: vec![(0, 0), (0, 1)],
+            hess: vec![(0, 0), (1, 1)],
+            fixed: vec![false, false],
+            inequality: vec![false],
+        };
+        let lay = Layout::new(&key);
+        let mut factor = LdltFactor::analyse(&lay.pattern).unwrap();
+        let mut kkt = KktSystem::new(&lay, &mut factor, 8);
+        let (hv, sigma, jv) = ([1.0, 1.0], [1e9, 1e9], [1.0, 1.0]);
+        let (delta_w, delta_c) = kkt.factor_with_correction(Some(&hv), &sigma, &jv, 0.1).unwrap();
+        assert_eq!((delta_w, delta_c), (0.0, DELTA_C_STATIC));
+        let b = [1e9, 0.0, 0.0];
+        let x = kkt.solve(&b, delta_c).unwrap();
+        // The exact solution of [d 0 1; 0 d 1; 1 1 0] x = b, d = 1 + 1e9.
+        let d = 1.0 + 1e9;
+        let y = (b[0] + b[1] - d * b[2]) / 2.0;
+        let exact = [(b[0] - y) / d, (b[1] - y) / d, y];
+        let resid = [d * x[0] + x[2] - b[0], d * x[1] + x[2] - b[1], x[0] + x[1] - b[2]];
+        let xnorm = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let bnorm = b.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let ratio = resid.iter().fold(0.0f64, |a, v| a.max(v.abs())) / (xnorm + bnorm);
+        assert!(ratio <= 1e-10, "residual ratio {ratio:e}, x {x:?}, exact {exact:?}");
+        for k in 0..3 {
+            assert!((x[k] - exact[k]).abs() <= 1e-8 * exact[k].abs(), "x[{k}] = {:e}, exact {:e}", x[k], exact[k]);
         }
     }
 }
