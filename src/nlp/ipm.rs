@@ -528,6 +528,7 @@ pub(crate) fn run(
         return numerical(0, vec!["objective or constraints not finite at the starting point".into()]);
     };
     let mut kkt = KktSystem::new(lay, factor, opt.max_refinement_steps);
+    kkt.exact_refinement = opt.exact_refinement;
     let (mut zl, mut zu) = (vec![0.0; nw], vec![0.0; nw]);
     let mut y = vec![0.0; m];
     match start {

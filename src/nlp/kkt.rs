@@ -228,6 +228,8 @@ pub(crate) struct KktSystem<'a> {
     /// Makes the next factorisation start with a perturbation δ_w > 0 (a solve could not be
     /// trusted).
     pub force_perturbation: bool,
+    /// Refine by GMRES to Ipopt's accuracy ([`crate::nlp::SolverOptions::exact_refinement`]).
+    pub exact_refinement: bool,
     max_abs: f64,
 }
 
@@ -242,6 +244,7 @@ impl<'a> KktSystem<'a> {
             max_refine,
             singular_solves: 0,
             force_perturbation: false,
+            exact_refinement: false,
             max_abs: 0.0,
         }
     }
@@ -341,8 +344,39 @@ impl<'a> KktSystem<'a> {
         r
     }
 
-    /// Refines `x` against the matrix (without its −δ_c block if `remove_delta_c`), the
-    /// factorisation as preconditioner, for at most `max_refine` solves; returns the final
+    /// Plain iterative refinement of `x` (at most `max_refine` steps, each kept only if it
+    /// reduces the residual, stopped by a step that does not halve it); returns the final residual ratio ‖r‖∞ / (‖b‖∞ + ‖K‖max·‖x‖∞).
+    fn refine_plain(&mut self, rhs: &[f64], x: &mut Vec<f64>, delta_c: f64, remove_delta_c: bool) -> f64 {
+        let bnorm = norm_inf(rhs);
+        let ratio = |r: &[f64], x: &[f64], max_abs: f64| norm_inf(r) / (bnorm + max_abs * norm_inf(x)).max(1e-300);
+        let mut r = self.residual(rhs, x, delta_c, remove_delta_c);
+        let mut rnorm = norm_inf(&r);
+        for _ in 0..self.max_refine {
+            if !(rnorm > 1e-14 * bnorm.max(1.0)) {
+                break;
+            }
+            let mut dx = r.clone();
+            self.factor.solve(&mut dx);
+            let xn: Vec<f64> = x.iter().zip(&dx).map(|(a, b)| a + b).collect();
+            let rn = self.residual(rhs, &xn, delta_c, remove_delta_c);
+            let rnn = norm_inf(&rn);
+            if !(rnn < rnorm) {
+                break;
+            }
+            let improved = rnn < 0.5 * rnorm;
+            *x = xn;
+            r = rn;
+            rnorm = rnn;
+            if !improved {
+                break;
+            }
+        }
+        ratio(&r, x, self.max_abs)
+    }
+
+    /// Refines `x` against the matrix (without its −δ_c block if `remove_delta_c`): with
+    /// [`crate::nlp::SolverOptions::exact_refinement`] by GMRES with the factorisation as
+    /// preconditioner, for at most `max_refine` solves; returns the final
     /// residual ratio ‖r‖∞ / (‖b‖∞ + ‖K‖max·‖x‖∞) (the singularity test's measure).
     ///
     /// Stopping follows Ipopt's iterative refinement (`PDFullSpaceSolver`): until Ipopt's
@@ -358,6 +392,9 @@ impl<'a> KktSystem<'a> {
     /// minimises ‖r‖₂ over the span of the same preconditioned residuals that plain refinement
     /// adds up, so it is never worse in that norm): one solve and one product per step.
     fn refine(&mut self, rhs: &[f64], x: &mut Vec<f64>, delta_c: f64, remove_delta_c: bool) -> f64 {
+        if !self.exact_refinement {
+            return self.refine_plain(rhs, x, delta_c, remove_delta_c);
+        }
         let bnorm = norm_inf(rhs);
         let ratio = |r: &[f64], x: &[f64], max_abs: f64| norm_inf(r) / (bnorm + max_abs * norm_inf(x)).max(1e-300);
         let ipopt_ratio = |r: &[f64], x: &[f64]| {
@@ -589,6 +626,7 @@ mod tests {
         let lay = Layout::new(&key);
         let mut factor = LdltFactor::analyse(&lay.pattern).unwrap();
         let mut kkt = KktSystem::new(&lay, &mut factor, 8);
+        kkt.exact_refinement = true;
         let (hv, sigma, jv) = ([1.0, 1.0], [1e9, 1e9], [1.0, 1.0]);
         let (delta_w, delta_c) = kkt.factor_with_correction(Some(&hv), &sigma, &jv, 0.1).unwrap();
         assert_eq!((delta_w, delta_c), (0.0, DELTA_C_STATIC));
@@ -606,5 +644,10 @@ mod tests {
         for k in 0..3 {
             assert!((x[k] - exact[k]).abs() <= 1e-8 * exact[k].abs(), "x[{k}] = {:e}, exact {:e}", x[k], exact[k]);
         }
+        // Plain refinement (the default) stops after one step that shrinks the residual by
+        // ≈ 0.83 and is far off: the behaviour `exact_refinement` exists for.
+        kkt.exact_refinement = false;
+        let plain = kkt.solve(&b, delta_c).unwrap();
+        assert!((plain[0] - exact[0]).abs() > 0.2 * exact[0].abs(), "plain refinement: {plain:?}");
     }
 }

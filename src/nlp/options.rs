@@ -36,6 +36,13 @@ pub struct SolverOptions {
     pub backtrack_to_tiny_steps: bool,
     /// Maximum iterative-refinement steps per KKT solve. Default 8.
     pub max_refinement_steps: usize,
+    /// Remove the static δ_c of the KKT factorisation by GMRES (preconditioned by the factor)
+    /// to Ipopt's accuracy (at least one step, until Ipopt's residual ratio is ≤ 1e-10
+    /// `residual_ratio_max`, the residual stops falling, or `max_refinement_steps`), instead of
+    /// plain refinement stopped by the first step that does not halve the residual. Plain
+    /// refinement can leave constraint-row residuals the size of near-active slacks, and so a
+    /// different direction from Ipopt's (docs/solver.md, "Against Ipopt"). Default false.
+    pub exact_refinement: bool,
     /// 0: silent; 1: one line per iteration collected in [`Solution::log`]. Default 0.
     pub print_level: u8,
     /// Gradient-based scaling: objective and rows are scaled so that their gradients at the
@@ -166,6 +173,7 @@ impl Default for SolverOptions {
             soc_corrected_multipliers: true,
             backtrack_to_tiny_steps: false,
             max_refinement_steps: 8,
+            exact_refinement: false,
             print_level: 0,
             scaling_max_gradient: 100.0,
             acceptable_tolerance: 1e-6,

@@ -10,7 +10,7 @@
 //! `ipopt-compare [--scenarios normal,stiff,…] [--grids 25,50,100]
 //! [--methods trapezoid,hermite-simpson] [--nlp sts,defaults] [--repeats 5] [--tolerance T]
 //! [--mu monotone,adaptive,adaptive-probing] [--ipopt-num|--ipopt-int|--ipopt-str KEY=VALUE]…
-//! [--log DIR] [--hs] [--no-sts]`
+//! [--log DIR] [--hs] [--no-sts] [--exact-refinement]`
 
 mod ipopt;
 
@@ -444,10 +444,10 @@ fn main() {
                 _ => Opt::Str(key.into(), value.into()),
             });
             k += 2;
-        } else if args[k] == "--hs" || args[k] == "--no-sts" {
+        } else if args[k] == "--hs" || args[k] == "--no-sts" || args[k] == "--exact-refinement" {
             k += 1;
         } else {
-            fail(&format!("unknown argument `{}` (expected {} --ipopt-num/--ipopt-int/--ipopt-str KEY=VALUE --hs --no-sts)", args[k], known.join(" ")));
+            fail(&format!("unknown argument `{}` (expected {} --ipopt-num/--ipopt-int/--ipopt-str KEY=VALUE --hs --no-sts --exact-refinement)", args[k], known.join(" ")));
         }
     }
     let scenarios = list(&args, "--scenarios").unwrap_or_else(|| SCENARIO_NAMES.iter().map(|s| s.to_string()).collect());
@@ -477,6 +477,7 @@ fn main() {
     }
     // The barrier update for both (ours `mu_strategy`/`adaptive_mu.oracle`, Ipopt's
     // `mu_strategy`/`mu_oracle`), on top of each option set.
+    let exact_refinement = args.iter().any(|a| a == "--exact-refinement");
     let mus: Vec<String> = list(&args, "--mu").unwrap_or_else(|| vec!["monotone".into()]);
     for m in &mus {
         if !["monotone", "adaptive", "adaptive-probing"].contains(&m.as_str()) {
@@ -528,6 +529,9 @@ fn main() {
                             max_iterations: settings.max_iterations,
                             ..base
                         };
+                        // `--exact-refinement`: ours with SolverOptions::exact_refinement (Ipopt
+                        // is unchanged: it factorises without δ_c and refines to 1e-10 anyway).
+                        o.exact_refinement = exact_refinement;
                         if mu != "monotone" {
                             o.mu_strategy = MuStrategy::Adaptive;
                             o.adaptive_mu.oracle =
