@@ -345,7 +345,8 @@ impl<'a> KktSystem<'a> {
     }
 
     /// Plain iterative refinement of `x` (at most `max_refine` steps, each kept only if it
-    /// reduces the residual, stopped by a step that does not halve it); returns the final residual ratio ‖r‖∞ / (‖b‖∞ + ‖K‖max·‖x‖∞).
+    /// reduces the residual, stopped by a step that does not halve it); returns the final
+    /// residual ratio ‖r‖∞ / (‖b‖∞ + ‖K‖max·‖x‖∞).
     fn refine_plain(&mut self, rhs: &[f64], x: &mut Vec<f64>, delta_c: f64, remove_delta_c: bool) -> f64 {
         let bnorm = norm_inf(rhs);
         let ratio = |r: &[f64], x: &[f64], max_abs: f64| norm_inf(r) / (bnorm + max_abs * norm_inf(x)).max(1e-300);
@@ -390,7 +391,9 @@ impl<'a> KktSystem<'a> {
     /// rows, the size of the slacks there, and so a wrong fraction-to-the-boundary step). The
     /// steps are therefore combined by GMRES (right-preconditioned by the factor, which
     /// minimises ‖r‖₂ over the span of the same preconditioned residuals that plain refinement
-    /// adds up, so it is never worse in that norm): one solve and one product per step.
+    /// adds up, so it is never worse in that norm): one solve and one product per step. Near
+    /// degenerate active rows it gives the undamped (large) multiplier step that plain
+    /// refinement's early stop used to damp (docs/solver.md, "Against Ipopt").
     fn refine(&mut self, rhs: &[f64], x: &mut Vec<f64>, delta_c: f64, remove_delta_c: bool) -> f64 {
         if !self.exact_refinement {
             return self.refine_plain(rhs, x, delta_c, remove_delta_c);
