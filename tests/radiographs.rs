@@ -97,6 +97,8 @@ fn simulate_json_without_radiographs_is_todays_with_the_spinopelvic_fields_added
     // the activity's own fields (#16: `simulate` reports which activity it solved; the
     // sit-to-stand has a seat contact but no reach); then the library's result
     assert_eq!(o.remove("activity"), Some(serde_json::json!("sit-to-stand")));
+    // and which mesh it solved (#17: `--mesh paper|converged`; the default is the paper's)
+    assert_eq!(o.remove("mesh"), Some(serde_json::json!("paper")));
     for k in ["seat_contact_percent", "reach_window_percent", "hand_target_m", "reach_margin_m", "reach_shortfall_m"] {
         o.remove(k);
     }
