@@ -510,7 +510,7 @@ impl<'a> KktSystem<'a> {
         }
         let x0 = x.clone();
         let ratio = self.refine(rhs, &mut x, delta_c, delta_c > 0.0);
-        if ratio <= RESIDUAL_RATIO_SINGULAR {
+        if ratio <= RESIDUAL_RATIO_SINGULAR && !(self.exact_refinement && delta_c > 0.0 && self.multipliers_blow_up(&x0, &x)) {
             return Some(x);
         }
         // Rank-deficient constraints: keep δ_c in the model.
@@ -518,6 +518,20 @@ impl<'a> KktSystem<'a> {
         let mut x = x0;
         let ratio = if delta_c > 0.0 { self.refine(rhs, &mut x, delta_c, false) } else { ratio };
         (ratio <= RESIDUAL_RATIO_SINGULAR && x.iter().all(|v| v.is_finite())).then_some(x)
+    }
+}
+
+/// With exact refinement: the solve without δ_c is taken as numerically singular when its
+/// multiplier block exceeds the regularised solve's by this factor (the nearly dependent active
+/// rows of docs/solver.md, "Against Ipopt": 2.7e5 against 5e-3).
+const MULTIPLIER_BLOW_UP: f64 = 1e3;
+
+impl KktSystem<'_> {
+    fn multipliers_blow_up(&self, regularised: &[f64], exact: &[f64]) -> bool {
+        let nw = self.lay.nw;
+        let a = norm_inf(&regularised[nw..]);
+        let b = norm_inf(&exact[nw..]);
+        b > MULTIPLIER_BLOW_UP * a.max(1.0)
     }
 }
 
@@ -652,5 +666,44 @@ mod tests {
         kkt.exact_refinement = false;
         let plain = kkt.solve(&b, delta_c).unwrap();
         assert!((plain[0] - exact[0]).abs() > 0.2 * exact[0].abs(), "plain refinement: {plain:?}");
+    }
+
+    /// Exact refinement on two nearly dependent rows (x₁ + x₂ and x₁ + (1 + 1e-7) x₂, W = I):
+    /// the matrix without δ_c is regular but A W⁻¹ Aᵀ has an eigenvalue ≈ 5e-15, far below
+    /// δ_c = 1e-8, and its exact solution has multipliers ≈ 1e14 (the blown-up step of
+    /// docs/solver.md, "Against Ipopt"). The solve must take the matrix as numerically singular
+    /// and return the regularised system's solution (multipliers ≈ 1e8), counted as singular.
+    #[test]
+    fn exact_refinement_keeps_delta_c_when_nearly_dependent_rows_blow_the_multipliers_up() {
+        use crate::nlp::formulation::StructureKey;
+        let key = StructureKey {
+            n: 2,
+            m: 2,
+            jac: vec![(0, 0), (0, 1), (1, 0), (1, 1)],
+            hess: vec![(0, 0), (1, 1)],
+            fixed: vec![false, false],
+            inequality: vec![false, false],
+        };
+        let lay = Layout::new(&key);
+        let mut factor = LdltFactor::analyse(&lay.pattern).unwrap();
+        let mut kkt = KktSystem::new(&lay, &mut factor, 8);
+        kkt.exact_refinement = true;
+        let eps = 1e-7;
+        let (hv, sigma, jv) = ([1.0, 1.0], [0.0, 0.0], [1.0, 1.0, 1.0, 1.0 + eps]);
+        let (delta_w, delta_c) = kkt.factor_with_correction(Some(&hv), &sigma, &jv, 0.1).unwrap();
+        assert_eq!((delta_w, delta_c), (0.0, DELTA_C_STATIC));
+        let b = [0.0, 0.0, 1.0, 0.0];
+        let before = kkt.singular_solves;
+        let x = kkt.solve(&b, delta_c).unwrap();
+        assert_eq!(kkt.singular_solves, before + 1, "the blow-up is taken as singular: {x:?}");
+        // The regularised system: x + Aᵀy = 0, A x − δ_c y = c.
+        let a = [[1.0, 1.0], [1.0, 1.0 + eps]];
+        let r_w = [x[0] + a[0][0] * x[2] + a[1][0] * x[3], x[1] + a[0][1] * x[2] + a[1][1] * x[3]];
+        let r_c = [a[0][0] * x[0] + a[0][1] * x[1] - delta_c * x[2] - b[2], a[1][0] * x[0] + a[1][1] * x[1] - delta_c * x[3] - b[3]];
+        let ymax = x[2].abs().max(x[3].abs());
+        assert!(ymax < 1e10, "multipliers of the regularised system, not the exact one's ~1e14: {x:?}");
+        for r in r_w.iter().chain(&r_c) {
+            assert!(r.abs() <= 1e-6 * (1.0 + ymax * delta_c), "regularised residual {r:e}: {x:?}");
+        }
     }
 }

@@ -374,6 +374,10 @@ pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
         soc_corrected_multipliers: false,
         backtrack_to_tiny_steps: true,
         watchdog_trigger: 0,
+        // The converged mesh solves its KKT systems to Ipopt's accuracy (docs/solver.md,
+        // "Against Ipopt": plain refinement leaves residuals the size of the near-active
+        // slacks); the paper's mesh keeps plain refinement, its numbers bit for bit.
+        exact_refinement: settings.transcription == Transcription::Converged,
         ..Default::default()
     }
 }
