@@ -146,6 +146,44 @@ fn every_batch_row_is_the_optimize_cup_plan_of_that_patient_bit_for_bit_in_any_o
     assert!(one[4].cells[col("fitted_stiffness_factor")].is_empty());
 }
 
+/// `hipspine batch --mesh converged`: every row is the plan of `optimize-cup --mesh converged`
+/// for that patient (one patient, through the two command lines), and the converged mesh's
+/// plan is not the paper's.
+#[test]
+fn the_batch_takes_the_mesh_and_its_row_is_the_optimize_cup_plan_on_that_mesh() {
+    let dir = std::env::temp_dir().join(format!("hipspine-batch-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("patients.csv");
+    std::fs::write(&input, csv(&[ROWS[0]])).unwrap();
+    let run = |mesh: &str| {
+        let out = hipspine(&["batch".into(), "--input".into(), input.display().to_string(), "--mesh".into(), mesh.into()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(String::from_utf8_lossy(&out.stderr).contains(&format!("{mesh} mesh")), "the summary names the mesh");
+        let text = String::from_utf8(out.stdout).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+        let cells: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+        assert!(lines.next().is_none());
+        (header, cells)
+    };
+    let (header, converged) = run("converged");
+    let (_, paper) = run("paper");
+    let at = |name: &str| header.iter().position(|c| c == name).unwrap_or_else(|| panic!("no column {name}"));
+    let mut args = vec!["optimize-cup".to_string(), "--json".to_string(), "--mesh".to_string(), "converged".to_string()];
+    args.extend(options_of(ROWS[0]));
+    let out = hipspine(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let single = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(raw(&single, "mesh"), "converged");
+    for name in ["recommended_anteversion_deg", "recommended_inclination_deg", "min_aid_deg", "fitted_stiffness_factor"] {
+        assert!(same(&converged[at(name)], &raw(&single, name)), "`{name}`: batch {}, optimize-cup {}", converged[at(name)], raw(&single, name));
+    }
+    assert_eq!(converged[at("status")], "converged");
+    let ant = |c: &[String]| c[at("recommended_anteversion_deg")].parse::<f64>().unwrap();
+    assert!(ant(&converged) > ant(&paper) + 1.0, "converged {} against paper {}", ant(&converged), ant(&paper));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn the_warm_started_batch_loses_no_row_and_does_not_depend_on_the_threads() {
     let rows = parse_patients_csv(&csv(&ROWS)).unwrap();

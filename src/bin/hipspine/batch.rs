@@ -14,6 +14,8 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let threads = args.integer("threads", hipspine::table10::default_threads(), 1, 256)?;
     // `--cold` is the default (kept for scripts written when warm starts were)
     let (warm, cold) = (args.flag("warm"), args.flag("cold"));
+    // `--mesh paper|converged`: every patient's motion on that mesh, as `optimize-cup --mesh` solves it
+    let mesh = crate::scenario_args::mesh_from_args(&args, &hipspine::planner::schema::InputSchema::current())?;
     args.finish()?;
     if warm && cold {
         return Err("`--warm` and `--cold` exclude each other (cold, the default, gives every patient the plan of `hipspine optimize-cup`)".into());
@@ -22,7 +24,10 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         return Err("`--input` is required: a CSV of patients (see `hipspine --help` and docs/results.md)".into());
     };
     let text = std::fs::read_to_string(&input).map_err(|e| format!("`--input`: cannot read `{input}`: {e}"))?;
-    let rows = parse_patients_csv(&text).map_err(|e| format!("`{input}`: {}", e.message))?;
+    let mut rows = parse_patients_csv(&text).map_err(|e| format!("`{input}`: {}", e.message))?;
+    for p in rows.iter_mut().flatten() {
+        p.settings.transcription = mesh;
+    }
     let n = rows.len();
     let t0 = Instant::now();
     let progress = move |done: usize| {
@@ -38,10 +43,11 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let errors = results.iter().filter(|r| r.error.is_some()).count();
     let unconverged = results.iter().filter(|r| r.cells.get(21).is_some_and(|s| s != hipspine::sts::SolveStatus::Converged.as_str())).count();
     eprintln!(
-        "\nbatch: {} rows in, {} rows out, {errors} with an error, {unconverged} not converged; {secs:.1} s on {threads} threads ({:.2} patients/s){}",
+        "\nbatch: {} rows in, {} rows out, {errors} with an error, {unconverged} not converged; {secs:.1} s on {threads} threads ({:.2} patients/s), {} mesh{}",
         n,
         results.len(),
         n as f64 / secs.max(1e-9),
+        mesh.name(),
         if warm { ", warm starts (rows may differ from one-at-a-time runs)" } else { ", each motion solved as optimize-cup solves it" }
     );
     let csv = results_csv(&results);

@@ -105,6 +105,8 @@ RADIOGRAPH_OPTIONS
                        --threads N     workers (default: all cores)
                        --warm          warm starts between similar patients: faster, but a row
                                        can differ from optimize-cup's plan (local optima)
+                       --mesh paper|converged  every motion on that mesh, each row the plan of
+                                       `optimize-cup --mesh` for that patient (default paper)
   schema             The input schema (every input's name, flag, unit, range, default, label,
                      help; the presets and reference orientations) as JSON: what the page,
                      the CLI and the validation all read.  --json
