@@ -165,31 +165,39 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
         out.push(Timing { name: format!("{}, warm after stiffness +0.1", activity.name()), median_ms: warm, note: note.1 });
     }
     if include_table10 {
-        let threads = crate::table10::default_threads();
-        let mut runs = vec![1];
-        if threads > 1 {
-            runs.push(threads);
-        }
-        for n in runs {
-            let t = now();
-            let table = crate::table10::reproduce_with_threads(&settings, &Implant::default(), None, n);
-            let ms = now() - t;
-            let (ok, iterations) = table
-                .as_ref()
-                .map(|t| (t.rows.iter().filter(|r| r.status.is_converged()).count(), t.rows.iter().map(|r| r.iterations).sum::<usize>()))
-                .unwrap_or((0, 0));
-            let name = if n == 1 {
-                "Table 10: eight scenarios solved and optimised, 1 thread".to_string()
-            } else {
-                format!("Table 10: eight scenarios solved and optimised, {n} threads")
-            };
-            out.push(Timing { name, median_ms: ms, note: format!("{ok}/8 converged, {iterations} iterations") });
-        }
+        out.extend(table10_timings(now, &settings, ""));
     }
     if sink.is_nan() {
         out.push(Timing { name: "(sink)".into(), median_ms: 0.0, note: String::new() });
     }
     out
+}
+
+/// Table 10 solved and optimised on one thread and, where there are more cores, on all of them
+/// (`suffix` follows the thread count in the name, e.g. " (converged mesh)").
+fn table10_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) -> Vec<Timing> {
+    let threads = crate::table10::default_threads();
+    let mut runs = vec![1];
+    if threads > 1 {
+        runs.push(threads);
+    }
+    runs.into_iter()
+        .map(|n| {
+            let t0 = now();
+            let table = crate::table10::reproduce_with_threads(settings, &Implant::default(), None, n);
+            let ms = now() - t0;
+            let (ok, iterations) = table
+                .as_ref()
+                .map(|t| (t.rows.iter().filter(|r| r.status.is_converged()).count(), t.rows.iter().map(|r| r.iterations).sum::<usize>()))
+                .unwrap_or((0, 0));
+            let threads = if n == 1 { "1 thread".to_string() } else { format!("{n} threads") };
+            Timing {
+                name: format!("Table 10: eight scenarios solved and optimised, {threads}{suffix}"),
+                median_ms: ms,
+                note: format!("{ok}/8 converged, {iterations} iterations"),
+            }
+        })
+        .collect()
 }
 
 /// Median cold solve of `activity` for `normal` and warm re-solve for `stiffer` (ms, three runs),
@@ -257,26 +265,7 @@ pub fn run_with_meshes(now: &dyn Fn() -> f64, include_table10: bool, meshes: &[c
             note: format!("{warm_it} iterations, peak hip flexion {:.2}°", peak.1),
         });
         if include_table10 {
-            let threads = crate::table10::default_threads();
-            let mut runs = vec![1];
-            if threads > 1 {
-                runs.push(threads);
-            }
-            for n in runs {
-                let t0 = now();
-                let table = crate::table10::reproduce_with_threads(&settings, &Implant::default(), None, n);
-                let ms = now() - t0;
-                let (ok, iterations) = table
-                    .as_ref()
-                    .map(|t| (t.rows.iter().filter(|r| r.status.is_converged()).count(), t.rows.iter().map(|r| r.iterations).sum::<usize>()))
-                    .unwrap_or((0, 0));
-                let threads = if n == 1 { "1 thread".to_string() } else { format!("{n} threads") };
-                out.push(Timing {
-                    name: format!("Table 10: eight scenarios solved and optimised, {threads}{suffix}"),
-                    median_ms: ms,
-                    note: format!("{ok}/8 converged, {iterations} iterations"),
-                });
-            }
+            out.extend(table10_timings(now, &settings, &suffix));
         }
     }
     out
