@@ -458,6 +458,62 @@ fn constraint_curvature_hessian_is_exact_where_the_cost_is_gauss_newton() {
 }
 
 #[test]
+fn tape_hessian_is_the_whole_lagrangian_hessian() {
+    // HessianMode::ExactTape adds the residuals' and ℓ's curvature to the tape: at σ ≠ 0 it is
+    // the exact Hessian, which GaussNewtonConstraints is not. The pendulum (cost ℓ = u², free
+    // final time), the benchmark arm (curved inverse-dynamics residuals) and the sit-to-stand
+    // (torque residuals, both methods), threshold 0 so that every row counts.
+    for method in [Method::Trapezoidal, Method::HermiteSimpson] {
+        let mut p = pendulum(method, 4);
+        p.options.hessian = HessianMode::ExactTape;
+        p.options.curvature_threshold = 0.0;
+        check_derivatives(&p, 0.1);
+    }
+    let mut p = hipspine::collocation::bench_problem(1.0, 2);
+    p.options.hessian = HessianMode::ExactTape;
+    p.options.curvature_threshold = 0.0;
+    check_derivatives(&p, 0.3);
+    use hipspine::sts::{build_problem, Scenario, StsSettings};
+    for (name, hermite_simpson) in [("normal", false), ("fusion-S1-L5-L4", true)] {
+        let sc = Scenario { segments: 8, ..Scenario::named(name).unwrap() };
+        let st = StsSettings { hermite_simpson, ..Default::default() };
+        let mut p = build_problem(&sc, &st).unwrap();
+        p.options.hessian = HessianMode::ExactTape;
+        p.options.curvature_threshold = 0.0;
+        check_derivatives(&p, 0.05);
+    }
+}
+
+#[test]
+fn constraint_curvature_hessian_is_not_exact_where_the_residuals_are_curved() {
+    // The test above is not vacuous: on the sit-to-stand at σ ≠ 0 the residuals' curvature
+    // is what separates the two tape modes.
+    let values = |hessian: HessianMode| {
+        let sc = hipspine::sts::Scenario { segments: 8, ..hipspine::sts::Scenario::named("normal").unwrap() };
+        let mut p = hipspine::sts::build_problem(&sc, &Default::default()).unwrap();
+        p.options.hessian = hessian;
+        p.options.curvature_threshold = 0.0;
+        let tr = Transcription::new(&p);
+        let (n, m) = (tr.n_variables(), tr.n_constraints());
+        let mut z = vec![0.0; n];
+        tr.initial_point(&mut z);
+        let lambda: Vec<f64> = (0..m).map(|i| ((i as f64) * 1.3).cos()).collect();
+        let hs = tr.hessian_structure();
+        let mut hv = vec![0.0; hs.len()];
+        tr.hessian_values(&z, 0.7, &lambda, &mut hv);
+        let mut dense = vec![vec![0.0; n]; n];
+        for (k, &(r, c)) in hs.iter().enumerate() {
+            dense[r][c] += hv[k];
+        }
+        dense
+    };
+    let gnc = values(HessianMode::GaussNewtonConstraints);
+    let full = values(HessianMode::ExactTape);
+    let largest = gnc.iter().flatten().zip(full.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(largest > 1e-3, "the residual curvature changes the Hessian (largest difference {largest})");
+}
+
+#[test]
 fn constraint_curvature_threshold_leaves_the_gauss_newton_block_alone() {
     // With every multiplier below the threshold no row adds curvature: the values are the
     // Gauss–Newton ones on the Gauss–Newton pattern, zero elsewhere.

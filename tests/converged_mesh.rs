@@ -106,8 +106,44 @@ fn wrapper_matches_direct(names: &[&str]) {
         assert_eq!(warm.result.status, "converged", "{name}+0.1: warm {:?}", warm.attempts);
         assert_eq!(direct_stepped.status, "converged", "{name}+0.1: direct");
         let d = warm.result.peak_hip_flexion_deg - direct_stepped.peak_hip_flexion_deg;
-        assert!(d.abs() <= 0.05, "{name}+0.1: warm {} vs direct {}", warm.result.peak_hip_flexion_deg, direct_stepped.peak_hip_flexion_deg);
+        assert!(d.abs() <= 0.01, "{name}+0.1: warm {} vs direct {}", warm.result.peak_hip_flexion_deg, direct_stepped.peak_hip_flexion_deg);
+        // the exact (tape) Hessian and a start at the last barrier parameter: Newton's local
+        // convergence, 2–3 iterations on all eight spines (18 with the Gauss–Newton-plus-
+        // constraints Hessian at μ = 1e-6; docs/sit-to-stand.md)
+        assert_eq!(warm.problem.options.hessian, HessianMode::ExactTape, "{name}");
+        assert!(warm.result.iterations <= 4, "{name}+0.1: warm took {} iterations", warm.result.iterations);
     }
+}
+
+#[test]
+fn a_warm_start_at_the_tolerance_stops_on_the_barrier_problems_solution() {
+    // Why the converged mesh warm-starts at tolerance/10 (Ipopt's last μ): started at
+    // μ = 1e-6 = the tolerance, the warm re-solve of fusion-L5-L4-L3 after +0.1 passes the
+    // termination test at the μ = 1e-6 barrier problem's solution, about 0.25° of peak hip
+    // flexion and 0.07 % of objective from the optimum the direct run finds.
+    let s = converged();
+    assert_eq!(sts_nlp_options(&s).warm_start_mu, 1e-7);
+    assert_eq!(sts_nlp_options(&StsSettings::default()).warm_start_mu, 1e-6, "the paper's mesh keeps 1e-6");
+    let sc = Scenario::named("fusion-L5-L4-L3").unwrap();
+    let stepped = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..sc.clone() };
+    let direct = SitToStand::new().solve_direct(&stepped, &s, None).unwrap().result;
+    let mut sts = SitToStand::new();
+    let cold = sts.solve(&sc, &s).unwrap();
+    let good = sts.solve_warm(&stepped, &s, &cold).unwrap().result;
+    let early = SitToStand::with_builder(Box::new(|sc: &Scenario, st: &StsSettings| {
+        let mut p = build_problem(sc, st)?;
+        p.options.nlp.warm_start_mu = 1e-6;
+        Ok(p)
+    }))
+    .solve_warm(&stepped, &s, &cold)
+    .unwrap()
+    .result;
+    assert_eq!(direct.status, "converged");
+    assert_eq!(good.status, "converged");
+    assert_eq!(early.status, "converged");
+    assert!((good.peak_hip_flexion_deg - direct.peak_hip_flexion_deg).abs() <= 0.01, "{} vs {}", good.peak_hip_flexion_deg, direct.peak_hip_flexion_deg);
+    assert!((early.peak_hip_flexion_deg - direct.peak_hip_flexion_deg).abs() > 0.1, "{} vs {}", early.peak_hip_flexion_deg, direct.peak_hip_flexion_deg);
+    assert!(early.objective > direct.objective * (1.0 + 2e-4), "{} vs {}", early.objective, direct.objective);
 }
 
 #[test]

@@ -244,6 +244,13 @@ pub enum HessianMode {
     /// [`CollocationOptions::curvature_threshold`] × 2σT·w_p is left out (a point with no
     /// such row keeps its Gauss–Newton block only).
     GaussNewtonConstraints,
+    /// Exact, without finite differences: the whole per-point Lagrangian's Hessian
+    /// (`σT·w_p(∇²ℓ + 2JᵣᵀJᵣ + 2Σₖ rₖ∇²rₖ) + T Σᵢ μᵢ ∇²fᵢ + Σⱼ λⱼ ∇²cⱼ`) as
+    /// [`HessianMode::GaussNewtonConstraints`] computes its curvature terms: the residual rows
+    /// (coefficient `2σT·w_p rₖ`) and ℓ (`σT·w_p`) join the dynamics and constraint rows on the
+    /// tape, under the same [`CollocationOptions::curvature_threshold`]. The boundary block as
+    /// [`HessianMode::Exact`].
+    ExactTape,
 }
 
 /// Transcription and solver options, as in OptimTraj's `problem.options`.

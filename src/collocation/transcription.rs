@@ -280,7 +280,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         let gl: Vec<usize> = (0..nz).filter(|&k| l_sup[k]).collect();
         let gb: Vec<usize> = (0..n2).filter(|&k| gb_sup[k]).collect();
         let nonlinear: Vec<usize> = (0..nz).filter(|&k| nonlinear[k]).collect();
-        let curved_rows = if self.hessian == HessianMode::GaussNewtonConstraints {
+        let curved_rows = if matches!(self.hessian, HessianMode::GaussNewtonConstraints | HessianMode::ExactTape) {
             self.probe_curved_rows(&nonlinear, &mut rand)
         } else {
             Vec::new()
@@ -289,7 +289,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             // Gauss–Newton: the pattern of JᵣᵀJᵣ.
             HessianMode::GaussNewton => pairs_of(&jr),
             // Gauss–Newton plus the probed curvature of the dynamics and constraint rows.
-            HessianMode::GaussNewtonConstraints => {
+            HessianMode::GaussNewtonConstraints | HessianMode::ExactTape => {
                 let mut set: std::collections::BTreeSet<(usize, usize)> = pairs_of(&jr).into_iter().collect();
                 for row in &curved_rows {
                     set.extend(row.iter().copied());
@@ -321,7 +321,9 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
     fn probe_curved_rows(&self, nonlinear: &[usize], rand: &mut impl FnMut() -> f64) -> Vec<Vec<(usize, usize)>> {
         let (nx, nz, nc) = (self.nx, self.nz, self.nc);
         let (t0, tf) = (self.guess.time[0], self.guess.time[self.guess.time.len() - 1]);
-        let mut rows = vec![std::collections::BTreeSet::new(); nx + nc];
+        let exact = self.hessian == HessianMode::ExactTape;
+        let nr = if exact { self.nr } else { 0 };
+        let mut rows = vec![std::collections::BTreeSet::new(); nx + nc + if exact { nr + 1 } else { 0 }];
         let (mut base, mut moved) = (PointJac::default(), PointJac::default());
         let mut v = vec![0.0; nz];
         for _ in 0..2 {
@@ -346,6 +348,16 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
                     for i in 0..nc {
                         if moved.jc[i * nz + k] != base.jc[i * nz + k] {
                             rows[nx + i].insert(pair);
+                        }
+                    }
+                    if exact {
+                        for i in 0..nr {
+                            if moved.jr[i * nz + k] != base.jr[i * nz + k] {
+                                rows[nx + nc + i].insert(pair);
+                            }
+                        }
+                        if moved.gl[k] != base.gl[k] {
+                            rows[nx + nc + nr].insert(pair);
                         }
                     }
                 }
@@ -465,11 +477,16 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         let mut fd = vec![TapeVar::cst(0.0); nx];
         let mut rd = vec![TapeVar::cst(0.0); nr];
         let mut cd = vec![TapeVar::cst(0.0); nc];
-        self.eval_point(t, &vars, &mut fd, &mut rd, &mut cd);
+        let l = self.eval_point(t, &vars, &mut fd, &mut rd, &mut cd);
         let outputs: Vec<(usize, f64)> = active
             .iter()
             .filter_map(|&(row, coef)| {
-                let y = if row < nx { fd[row] } else { cd[row - nx] };
+                let y = match row {
+                    _ if row < nx => fd[row],
+                    _ if row < nx + nc => cd[row - nx],
+                    _ if row < nx + nc + nr => rd[row - nx - nc],
+                    _ => l,
+                };
                 y.node().map(|n| (n, coef))
             })
             .collect();
@@ -1075,12 +1092,19 @@ impl<F: OcpFunctions> NlpProblem for Transcription<'_, F> {
             }
             match self.hessian {
                 HessianMode::GaussNewton => {}
-                HessianMode::GaussNewtonConstraints => {
+                HessianMode::GaussNewtonConstraints | HessianMode::ExactTape => {
                     // Rows whose multiplier is not negligible against the Gauss–Newton weight.
                     let threshold = self.curvature_threshold * 2.0 * (obj_factor * big_t * self.w[p]).abs();
                     active.clear();
                     for (row, pairs) in self.sp.curved_rows.iter().enumerate() {
-                        let coef = if row < nx { big_t * mu[row] } else { lc[row - nx] };
+                        // dynamics (T μ), constraints (λ), then (ExactTape) residuals (2σT·w_p r)
+                        // and ℓ (σT·w_p)
+                        let coef = match row {
+                            _ if row < nx => big_t * mu[row],
+                            _ if row < nx + nc => lc[row - nx],
+                            _ if row < nx + nc + nr => scale * pj.r[row - nx - nc],
+                            _ => 0.5 * scale,
+                        };
                         if !pairs.is_empty() && coef != 0.0 && coef.abs() > threshold {
                             active.push((row, coef));
                         }

@@ -378,6 +378,15 @@ pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
         // "Against Ipopt": plain refinement leaves residuals the size of the near-active
         // slacks); the paper's mesh keeps plain refinement, its numbers bit for bit.
         exact_refinement: settings.transcription == Transcription::Converged,
+        // A warm start at Ipopt's last barrier parameter, tolerance/10 (Wächter & Biegler 2006,
+        // Eq. 7): at μ = tolerance the barrier problem's own solution already passes the
+        // termination test, 0.1–0.25° from the optimum on the converged mesh (docs/sit-to-stand.md,
+        // "Warm re-solves on the converged mesh"). The paper's mesh keeps 1e-6, bit for bit.
+        warm_start_mu: if settings.transcription == Transcription::Converged {
+            0.1 * settings.nlp_tolerance()
+        } else {
+            SolverOptions::default().warm_start_mu
+        },
         ..Default::default()
     }
 }
@@ -861,6 +870,11 @@ impl SitToStand {
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
             && (previous.problem.bounds.final_time.upper - problem.bounds.final_time.upper).abs() < 1e-12;
         let ocp = if same_structure {
+            if settings.transcription == Transcription::Converged {
+                // Near the solution Newton's local convergence is what a warm re-solve needs:
+                // the exact Hessian (docs/sit-to-stand.md, "Warm re-solves on the converged mesh").
+                problem.options.hessian = HessianMode::ExactTape;
+            }
             self.run(&problem, Some(&previous.ocp))?
         } else {
             // carry the joint motion over (rescaled in time), rebuild the fused-angle rows

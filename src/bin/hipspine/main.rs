@@ -56,8 +56,9 @@ MODEL_OPTIONS
                        --nlp sts|defaults  the sit-to-stand's line search or the solver's
                        --log DIR       iteration logs of the solves that do not converge
                        --max-iterations N  the NLP iteration limit (default 500)
-                       --hessian gauss-newton|gn-constraints|exact  the Hessian of the
-                                       transcription (default: the sit-to-stand's)
+                       --hessian gauss-newton|gn-constraints|exact|exact-tape  the
+                                       Hessian of the transcription (default: the
+                                       sit-to-stand's; exact-tape: exact, by the tape)
                        --curvature-threshold X  gn-constraints: rows with |multiplier| ≤
                                        X·2σT·w_p add no curvature (default 1e-3)
                        --jump-quadrature  each side of the seat-off integrated with its

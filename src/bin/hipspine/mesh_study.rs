@@ -51,7 +51,7 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
 
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
-/// [--hessian gauss-newton|gn-constraints|exact] [--curvature-threshold X]
+/// [--hessian gauss-newton|gn-constraints|exact|exact-tape] [--curvature-threshold X]
 /// [--mu monotone|adaptive|adaptive-probing] [--nlp-tolerance X] [--jump-quadrature] [--junctions]`.
 /// `--jump-quadrature`: each side of the seat-off (and seat contact) integrated with its own
 /// points (`CollocationOptions::jump_quadrature`); `--junctions`: the grid split at seat-off
@@ -92,9 +92,10 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         Some("gauss-newton") => Some(HessianMode::GaussNewton),
         Some("gn-constraints") => Some(HessianMode::GaussNewtonConstraints),
         Some("exact") => Some(HessianMode::Exact),
+        Some("exact-tape") => Some(HessianMode::ExactTape),
         Some(o) => {
             return Err(format!(
-                "`--hessian`: unknown value `{o}`, expected gauss-newton, gn-constraints or exact"
+                "`--hessian`: unknown value `{o}`, expected gauss-newton, gn-constraints, exact or exact-tape"
             ))
         }
     };
