@@ -1,6 +1,7 @@
 //! The converged transcription as a first-class choice (issue #17): `StsSettings::transcription`
-//! (`Transcription::Paper` by default, bit for bit today's; `Transcription::Converged` =
-//! Hermite–Simpson + junctions + the gn-constraints Hessian + NLP tolerance 1e-6), the wrapper
+//! (`Transcription::Paper` by default in the core, bit for bit the paper's problem;
+//! `Transcription::Converged` = Hermite–Simpson + junctions + the gn-constraints Hessian + NLP
+//! tolerance 1e-6, the planner's default), the wrapper
 //! (`SitToStand::solve`, `solve_warm`) giving the direct answer with it, and the planner's
 //! `motion.mesh` / the CLI's `--mesh`.
 
@@ -34,13 +35,18 @@ fn without_the_field_the_settings_and_the_solve_are_todays_bit_for_bit() {
     assert_eq!(p.options.hessian, HessianMode::GaussNewton);
     assert!(!p.options.junctions && !p.options.jump_quadrature);
     assert_eq!(p.options.nlp.tolerance, d.tolerance);
-    // a request without `motion.mesh` plans what an explicit "paper" plans, to the last bit,
-    // and its JSON (request and result) has no new key
+    // the planner's default is the converged mesh (issue #17): a request without
+    // `motion.mesh` plans it, and leaves the default out of its JSON; "paper" is written
     let mut req = serde_json::to_value(PlanRequest::default()).unwrap();
     assert!(req["motion"].get("mesh").is_none());
     req["motion"].as_object_mut().unwrap().remove("mesh");
     let old: PlanRequest = serde_json::from_value(req).unwrap();
-    assert_eq!(old.settings().unwrap(), d);
+    assert_eq!(old.settings().unwrap(), StsSettings { transcription: Transcription::Converged, ..d.clone() });
+    assert_eq!(hipspine::planner::schema_mesh::PLANNER_MESH, Transcription::Converged);
+    let mut paper_req = PlanRequest::default();
+    paper_req.motion.mesh = "paper".into();
+    assert_eq!(serde_json::to_value(&paper_req).unwrap()["motion"]["mesh"], "paper");
+    assert_eq!(paper_req.settings().unwrap(), d);
     let a = SitToStand::new().solve(&sc, &d).unwrap().result;
     let b = SitToStand::new().solve(&sc, &StsSettings { transcription: Transcription::Paper, ..d.clone() }).unwrap().result;
     let (ja, jb) = (serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
@@ -164,7 +170,9 @@ fn with_the_converged_mesh_the_wrapper_gives_the_direct_answer_on_the_other_five
 fn the_planner_takes_the_mesh_by_name_and_says_which_it_solved() {
     let mut session = PlannerSession::new();
     let clock = || 0.0;
-    let paper = session.plan(&PlanRequest::default(), &clock).unwrap();
+    let mut paper_req = PlanRequest::default();
+    paper_req.motion.mesh = "paper".into();
+    let paper = session.plan(&paper_req, &clock).unwrap();
     let mut req = PlanRequest::default();
     req.motion.mesh = "converged".into();
     let conv = session.plan(&req, &clock).unwrap();
@@ -186,7 +194,7 @@ fn the_planner_takes_the_mesh_by_name_and_says_which_it_solved() {
     // the schema describes it once: field, section, flag, default, the two options
     let schema = hipspine::planner::schema::InputSchema::current();
     let m = &schema.mesh;
-    assert_eq!((m.name, m.path, m.section, m.flag, m.default), ("mesh", "motion", "advanced", "mesh", "paper"));
+    assert_eq!((m.name, m.path, m.section, m.flag, m.default), ("mesh", "motion", "advanced", "mesh", "converged"));
     assert_eq!(m.options.iter().map(|o| o.name).collect::<Vec<_>>(), vec!["paper", "converged"]);
 }
 
@@ -203,7 +211,12 @@ fn the_cli_reads_the_mesh_from_the_schema_and_says_which_it_solved() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["mesh"], "converged");
     assert!(v["peak_hip_flexion_deg"].as_f64().unwrap() > 103.0, "{}", v["peak_hip_flexion_deg"]);
+    // the default is the converged mesh, the same plan to the bit; `--mesh paper` the paper's
     let out = hipspine(&["optimize-cup", "--json"]);
+    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(d, v);
+    let out = hipspine(&["optimize-cup", "--mesh", "paper", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["mesh"], "paper");
+    assert!(v["peak_hip_flexion_deg"].as_f64().unwrap() < 100.0, "{}", v["peak_hip_flexion_deg"]);
 }

@@ -489,7 +489,8 @@ fn hipspine(args: &[&str]) -> std::process::Output {
 /// library's on the same motion.
 #[test]
 fn cli_cup_commands_take_every_implant_parameter() {
-    let out = hipspine(&["aid", "--stem-anteversion", "25", "--neck-mm", "10", "--json"]);
+    // (the library's default settings are the paper's mesh; the CLI's default is converged)
+    let out = hipspine(&["aid", "--mesh", "paper", "--stem-anteversion", "25", "--neck-mm", "10", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let cli_min = v["min_aid_deg"].as_f64().unwrap();

@@ -66,10 +66,13 @@ fn bad_plan_requests_name_the_field() {
 fn a_solve_that_cannot_converge_says_so_with_a_hint_and_the_session_keeps_the_last_good_one() {
     let now = clock();
     let mut session = PlannerSession::new();
-    let good = session.plan(&PlanRequest::default(), &now).unwrap();
+    // on the paper's mesh (the converged mesh, the default, converges the hard plan below)
+    let mut paper = PlanRequest::default();
+    paper.motion.mesh = "paper".into();
+    let good = session.plan(&paper, &now).unwrap();
     assert!(good.simulation.converged);
     // Every level fused and the shortest duration: the balance and fusion bounds fight.
-    let mut hard = PlanRequest::default();
+    let mut hard = paper.clone();
     hard.spine.fused = ["S1-L5", "L5-L4", "L4-L3", "L3-L2", "L2-L1"].iter().map(|s| s.to_string()).collect();
     hard.spine.stiffness_factor = 3.0;
     hard.motion.duration_s = 0.8;
@@ -80,7 +83,7 @@ fn a_solve_that_cannot_converge_says_so_with_a_hint_and_the_session_keeps_the_la
     assert_ne!(v.simulation.status, "converged");
     assert!(v.simulation.message.contains("try"), "a failed solve needs a hint: {}", v.simulation.message);
     // Back to a neighbour of the good plan: it warm-starts from the last *converged* solution.
-    let mut near = PlanRequest::default();
+    let mut near = paper.clone();
     near.spine.stiffness_factor = 1.05;
     let back = session.plan(&near, &now).unwrap();
     assert!(back.simulation.converged);

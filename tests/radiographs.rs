@@ -79,7 +79,8 @@ fn hipspine(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn simulate_json_without_radiographs_is_todays_with_the_spinopelvic_fields_added() {
-    let out = hipspine(&["simulate", "--json"]);
+    // the library's default settings are the paper's problem: the CLI's `--mesh paper`
+    let out = hipspine(&["simulate", "--mesh", "paper", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let mut cli: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let o = cli.as_object_mut().unwrap();
@@ -97,7 +98,7 @@ fn simulate_json_without_radiographs_is_todays_with_the_spinopelvic_fields_added
     // the activity's own fields (#16: `simulate` reports which activity it solved; the
     // sit-to-stand has a seat contact but no reach); then the library's result
     assert_eq!(o.remove("activity"), Some(serde_json::json!("sit-to-stand")));
-    // and which mesh it solved (#17: `--mesh paper|converged`; the default is the paper's)
+    // and which mesh it solved (#17: `--mesh paper|converged`; the default is converged)
     assert_eq!(o.remove("mesh"), Some(serde_json::json!("paper")));
     for k in ["seat_contact_percent", "reach_window_percent", "hand_target_m", "reach_margin_m", "reach_shortfall_m"] {
         o.remove(k);

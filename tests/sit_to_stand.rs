@@ -508,7 +508,7 @@ fn cli_compare_reports_eq12_per_angle() {
     let path = std::env::temp_dir().join(format!("hipspine_measured_{}.csv", std::process::id()));
     std::fs::write(&path, text).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine"))
-        .args(["compare", "--measured", path.to_str().unwrap(), "--json"])
+        .args(["compare", "--mesh", "paper", "--measured", path.to_str().unwrap(), "--json"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -526,9 +526,10 @@ fn cli_compare_reports_eq12_per_angle() {
 
 #[test]
 fn cli_a_solve_that_did_not_converge_says_so_and_exits_3() {
-    // a 100 cm, 250 kg patient rising in 0.8 s on 10 segments: the solver spends its 300
-    // iterations (about half a second) without converging
-    let hard = ["--duration-s", "0.8", "--mass-kg", "250", "--height-cm", "100", "--grid", "10"];
+    // a 100 cm, 250 kg patient rising in 0.8 s on 10 segments of the paper's mesh: the solver
+    // spends its 300 iterations (about half a second) without converging (the converged mesh,
+    // the default, converges it: docs/sit-to-stand.md, "The default mesh")
+    let hard = ["--mesh", "paper", "--duration-s", "0.8", "--mass-kg", "250", "--height-cm", "100", "--grid", "10"];
     for cmd in ["simulate", "aid"] {
         let mut args = vec![cmd, "--json"];
         args.extend(hard);

@@ -19,6 +19,16 @@ fn fine_table() -> &'static Table10 {
     T.get_or_init(|| reproduce(&StsSettings::default(), &Implant::default(), Some(50)).expect("Table 10 on 50 segments"))
 }
 
+/// The table on the converged mesh, the planner's default (`hipspine table10`; the two above are
+/// the paper's mesh, `--mesh paper`).
+fn converged_table() -> &'static Table10 {
+    static T: OnceLock<Table10> = OnceLock::new();
+    T.get_or_init(|| {
+        let s = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+        reproduce(&s, &Implant::default(), None).expect("Table 10 on the converged mesh")
+    })
+}
+
 fn finding_in<'a>(t: &'a Table10, prefix: &str) -> &'a hipspine::table10::Finding {
     t.findings.iter().find(|f| f.finding.starts_with(prefix)).expect("finding exists")
 }
@@ -36,7 +46,7 @@ const CLAIMED: [&str; 5] = [
     "with the clinical 42°/23°",
 ];
 
-/// A claimed finding must hold by more than the solver's resolution on the default mesh AND on a
+/// A claimed finding must hold by more than the solver's resolution on the paper's mesh AND on a
 /// twice-finer one: a margin that shrinks into the noise, or a finding that flips with the mesh,
 /// fails here rather than passing on a hair.
 #[test]
@@ -47,6 +57,21 @@ fn each_claimed_finding_holds_by_more_than_the_resolution_on_two_meshes() {
             assert!(f.holds && f.margin_deg > FINDING_RESOLUTION_DEG, "{mesh}: {} holds by {:.3}° ({})", f.finding, f.margin_deg, f.detail);
         }
     }
+}
+
+/// On the converged mesh (the default of the planner and of `hipspine table10`) every claimed
+/// finding holds by more than the resolution, and so does the Lewinnek one, which the paper's
+/// 25-segment mesh misses (measured: margins +0.30, +0.92, +1.28, +0.26, +0.47°; 17 of 441
+/// Lewinnek cups impinge for the stiff spine, the worst by 3.42°). Every solve converged.
+#[test]
+fn on_the_converged_mesh_every_claimed_finding_and_the_lewinnek_one_hold() {
+    let t = converged_table();
+    assert!(t.rows.iter().all(|r| r.status.is_converged()), "{:?}", t.rows.iter().map(|r| r.status).collect::<Vec<_>>());
+    for prefix in CLAIMED.iter().chain(&["some orientations inside the Lewinnek zone"]) {
+        let f = finding_in(t, prefix);
+        assert!(f.holds && f.margin_deg > FINDING_RESOLUTION_DEG, "converged mesh: {} holds by {:.3}° ({})", f.finding, f.margin_deg, f.detail);
+    }
+    assert!(t.lewinnek_impinging_stiff > 0);
 }
 
 /// The margin is the finding's own distance from flipping: positive exactly when it holds.
@@ -119,7 +144,7 @@ fn a_sacral_fusion_needs_more_anteversion_than_the_normal_spine() {
 }
 
 #[test]
-#[ignore = "not on the default 25-segment mesh: the stiff spine's worst Lewinnek cup (30°/5°) keeps 0.3° (docs/results.md); see the resolved-mesh test"]
+#[ignore = "not on the paper's 25-segment mesh: the stiff spine's worst Lewinnek cup (30°/5°) keeps 0.3° (docs/results.md); see the resolved-mesh and converged-mesh tests"]
 fn some_lewinnek_orientations_impinge_for_the_stiff_spine() {
     assert!(finding("some orientations inside the Lewinnek zone").holds);
     assert!(table().lewinnek_impinging_stiff > 0);

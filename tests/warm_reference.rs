@@ -34,12 +34,35 @@ fn reference(plot: &hipspine::plot::TimeSeriesPlot) -> &[f64] {
 
 #[test]
 fn a_radiograph_edit_warm_starts_the_reference_and_changes_nothing_else() {
+    // the paper's mesh: warm and cold references within the resolution of a 5e-5 solve
+    warm_and_cold_references("paper", [0.1, 0.1, 0.2]);
+}
+
+#[test]
+fn on_the_converged_mesh_a_radiograph_edit_warm_starts_the_reference_and_changes_nothing_else() {
+    // The converged mesh (the planner's default). Measured (a print of each reference's
+    // objective in `PlannerSession::solve_reference`): the warm references take 15, 2, 2 and 3
+    // iterations, the cold ones 33–40. On the second and third edits they agree to 0.01°; on
+    // the first and the last the cold solve ends on another stationary point, 0.29° of hip
+    // flexion, 0.37° of pelvic tilt and 1.44° of lordosis away, and the warm one is the better
+    // of the two (objective 0.1653051 against 0.1655076, 0.1653992 against 0.1656055). The
+    // bounds say only that it is the same motion, with room over those differences.
+    warm_and_cold_references("converged", [0.5, 0.5, 2.0]);
+}
+
+fn warm_and_cold_references(mesh: &str, bounds: [f64; 3]) {
     let now = clock();
     let mut warm = PlannerSession::new();
     let mut cold = PlannerSession::new();
     cold.set_warm_reference(false);
     // a plain plan first (the page's first plan), then the radiographs, then edits of the seated LL
-    let requests: Vec<PlanRequest> = std::iter::once(PlanRequest::default()).chain([45.0, 44.0, 43.0, 40.0].map(patient)).collect();
+    let requests: Vec<PlanRequest> = std::iter::once(PlanRequest::default())
+        .chain([45.0, 44.0, 43.0, 40.0].map(patient))
+        .map(|mut r| {
+            r.motion.mesh = mesh.into();
+            r
+        })
+        .collect();
     let mut kinds = Vec::new();
     for (i, request) in requests.iter().enumerate() {
         let a = warm.plan(request, &now).unwrap();
@@ -59,11 +82,12 @@ fn a_radiograph_edit_warm_starts_the_reference_and_changes_nothing_else() {
         // the cold ones within the resolution of a converged solve: warm and cold solves of one
         // problem, both to 5e-5, differ by up to 0.1° of hip flexion (src/table10.rs,
         // FINDING_RESOLUTION_DEG); the lordosis, a sum of six levels, by about twice that.
-        // Measured on these edits: at most 0.06° of hip flexion and pelvic tilt, 0.12° of lordosis.
+        // Measured on these edits (paper's mesh): at most 0.06° of hip flexion and pelvic tilt,
+        // 0.12° of lordosis.
         for (pa, pb, what, bound) in [
-            (&a.plots.hip_flexion, &b.plots.hip_flexion, "hip flexion", 0.1),
-            (&a.plots.pelvic_tilt, &b.plots.pelvic_tilt, "pelvic tilt", 0.1),
-            (&a.plots.lumbar_lordosis, &b.plots.lumbar_lordosis, "lumbar lordosis", 0.2),
+            (&a.plots.hip_flexion, &b.plots.hip_flexion, "hip flexion", bounds[0]),
+            (&a.plots.pelvic_tilt, &b.plots.pelvic_tilt, "pelvic tilt", bounds[1]),
+            (&a.plots.lumbar_lordosis, &b.plots.lumbar_lordosis, "lumbar lordosis", bounds[2]),
         ] {
             let d = max_abs_diff(reference(pa), reference(pb));
             eprintln!("request {i}: reference {what} differs from the cold one by at most {d:.4}°");

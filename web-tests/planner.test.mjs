@@ -348,7 +348,8 @@ test('determinism across platforms: the whole Table 10 in wasm equals the native
   try {
     const wasmRows = await s.page.evaluate(() => wasm_bindgen.table10_rows()); // a test-exports build
     const bin = process.env.HIPSPINE_CLI || path.resolve('target/debug/hipspine');
-    const nativeRows = JSON.parse(execFileSync(bin, ['table10', '--json'], { encoding: 'utf8' }));
+    // table10_rows solves the core's default settings, the paper's mesh: the CLI's `--mesh paper`
+    const nativeRows = JSON.parse(execFileSync(bin, ['table10', '--mesh', 'paper', '--json'], { encoding: 'utf8' }));
     assert.equal(wasmRows.length, nativeRows.length);
     let worst = 0;
     nativeRows.forEach((row, i) => {

@@ -150,14 +150,15 @@ pub struct MotionInput {
     #[serde(default = "legacy_sitting_knee_deg")]
     pub sitting_knee_deg: f64,
     /// The transcription (`super::schema_mesh`: "paper" or "converged"). A request without it
-    /// reads as the paper's, and the paper's is left out of the JSON, so requests and exports
-    /// written before it serialise as before.
+    /// reads as [`super::schema_mesh::PLANNER_MESH`] (converged), which is left out of the JSON.
+    /// Requests and links written before that default (when a missing mesh meant the paper's)
+    /// now plan on the converged mesh; `"mesh": "paper"` reproduces them.
     #[serde(default = "default_mesh", skip_serializing_if = "is_default_mesh")]
     pub mesh: String,
 }
 
 fn default_mesh() -> String {
-    crate::sts::Transcription::default().name().to_string()
+    super::schema_mesh::PLANNER_MESH.name().to_string()
 }
 
 fn is_default_mesh(mesh: &String) -> bool {

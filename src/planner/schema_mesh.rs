@@ -46,19 +46,25 @@ impl MeshChoices {
     }
 }
 
-/// The two transcriptions, the paper's first (the default).
+/// What the planner solves when a request, a link or a command does not name a mesh: the
+/// mesh-converged transcription (issue #17: on 25 segments within 0.3° of the 200-segment answer
+/// on every Table 10 spine; docs/sit-to-stand.md, "The default mesh"). The core's
+/// `StsSettings::default()` stays the paper's problem, the one the reproduction tests pin.
+pub const PLANNER_MESH: Transcription = Transcription::Converged;
+
+/// The two transcriptions, the paper's first; the default [`PLANNER_MESH`].
 pub fn mesh_choices() -> MeshChoices {
     let option = |t: Transcription| match t {
         Transcription::Paper => MeshOption {
             name: t.name(),
-            label: "Paper (trapezoid, fast)",
+            label: "Paper (trapezoid, coarse)",
             help: "The paper's transcription: trapezoidal collocation on a uniform grid, NLP tolerance 5e-5. On 25 segments it leaves the peak hip flexion about 5.6° and the recommended anteversion about 2.4° below the converged answer (normal spine).".into(),
         },
         Transcription::Converged => MeshOption {
             name: t.name(),
-            label: "Converged (Hermite–Simpson, slower)",
+            label: "Converged (Hermite–Simpson, default)",
             help: format!(
-                "Hermite–Simpson collocation with the grid split at seat-off, NLP tolerance {CONVERGED_NLP_TOLERANCE:e}: on 25 segments within 0.1° of the 100-segment answer (normal spine 104.4° peak hip flexion); several times slower per solve."
+                "Hermite–Simpson collocation with the grid split at seat-off, NLP tolerance {CONVERGED_NLP_TOLERANCE:e}: on 25 segments within 0.3° of the 200-segment answer on every Table 10 spine (normal spine 104.4° peak hip flexion); a cold solve costs about three times the paper's, a warm re-solve about twice."
             ),
         },
     };
@@ -68,8 +74,8 @@ pub fn mesh_choices() -> MeshChoices {
         section: "advanced",
         flag: "mesh",
         label: "Mesh",
-        help: "How the motion is discretised: the paper's fast coarse trapezoid, or the mesh-converged transcription (docs/sit-to-stand.md, \"Junctions\"). The other activities are solved with the paper's.",
-        default: Transcription::default().name(),
+        help: "How the motion is discretised: the mesh-converged transcription (the default), or the paper's coarse trapezoid, which reproduces the paper's Table 10 (docs/sit-to-stand.md, \"The default mesh\"). The other activities are solved with the paper's.",
+        default: PLANNER_MESH.name(),
         options: Transcription::ALL.into_iter().map(option).collect(),
     }
 }

@@ -164,7 +164,9 @@ pub struct PlannerSession {
     /// A radiograph edit refits the seated pelvis, so each one asks for a new reference; solved
     /// cold, it took 340–630 ms of a page edit's 480–860 (web-tests/bench-page.mjs), warm 50–120.
     /// Warm and cold references of the same edits differ by at most 0.06° of hip flexion and
-    /// pelvic tilt and 0.12° of lordosis (tests/warm_reference.rs); no number of the plan but
+    /// pelvic tilt and 0.12° of lordosis on the paper's mesh; on the converged mesh the cold
+    /// solve of two of four edits ends on a worse stationary point, 0.29° of hip flexion away
+    /// (tests/warm_reference.rs); no number of the plan but
     /// these curves depends on it.
     reference: Option<(Scenario, StsResult)>,
     /// The last converged normal-spine reference: the warm start of the next one, when a new

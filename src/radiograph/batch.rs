@@ -136,7 +136,8 @@ fn parse_row(row: usize, names: &[String], line: &str) -> Result<PatientRow, Str
         id: String::new(),
         radiographs: Radiographs::default(),
         scenario: Scenario { name: "radiographs".into(), ..Scenario::default() },
-        settings: StsSettings::default(),
+        // the planner's mesh, as `hipspine optimize-cup` without `--mesh` solves it
+        settings: StsSettings { transcription: crate::planner::schema_mesh::PLANNER_MESH, ..StsSettings::default() },
         implant: ImplantInput::default(),
     };
     let schema = InputSchema::current();

@@ -47,7 +47,8 @@ MODEL_OPTIONS
                        --table10       the mesh study instead: the eight Table 10 spines solved
                                        cold on each grid and method (status, first attempt,
                                        iterations, ms, peak hip flexion, recommended anteversion
-                                       and their changes against the finest grid)
+                                       and their changes against the finest grid), on
+                                       the paper's transcription unless --mesh is given
                        --methods LIST  trapezoid,hermite-simpson (default both)
                        --grids LIST    default 10,15,20,25,35,50,70,100,140,200
                        --scenarios LIST  default the eight of Table 10
@@ -78,8 +79,8 @@ MODEL_OPTIONS
   bench              Timings (median ms): inverse dynamics and its Jacobian, the NLP solver,
                      the sit-to-stand cold and warm, the cup analysis, Table 10.
                        --json  --detail (module reports)  --no-table10
-                       --mesh converged  the sit-to-stand and Table 10 again on that mesh, beside
-                                         the paper's, in the same run
+                       --mesh paper|converged  the paper's mesh's rows, and (converged, the
+                                         default) the converged mesh's beside them, one run
   aid                θ_AID (Eq. 10) over the predicted motion for one cup orientation.
                      The cup is radiographic (Murray 1993); the default is the clinical one.
 AID_OPTIONS
@@ -107,7 +108,7 @@ RADIOGRAPH_OPTIONS
                        --warm          warm starts between similar patients: faster, but a row
                                        can differ from optimize-cup's plan (local optima)
                        --mesh paper|converged  every motion on that mesh, each row the plan of
-                                       `optimize-cup --mesh` for that patient (default paper)
+                                       `optimize-cup --mesh` for that patient (default converged)
   schema             The input schema (every input's name, flag, unit, range, default, label,
                      help; the presets and reference orientations) as JSON: what the page,
                      the CLI and the validation all read.  --json

@@ -146,6 +146,11 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     }
     let implant = implant_from_args(&args, &schema)?;
     let mut settings = settings_from_args(&args, &schema)?;
+    // The study's own knobs (--methods, --junctions, --hessian, --nlp-tolerance) vary the
+    // paper's transcription: it is the study's starting point unless `--mesh` names another.
+    if args.string("mesh").is_none() {
+        settings.transcription = hipspine::sts::Transcription::Paper;
+    }
     settings.max_iterations =
         args.integer("max-iterations", settings.max_iterations, 1, 100_000)?;
     if let Some(v) = args.string("nlp-tolerance") {

@@ -41,7 +41,7 @@ pub fn settings_from_args(args: &Args, schema: &InputSchema) -> Result<StsSettin
     Ok(s)
 }
 
-/// `--mesh paper|converged` (the schema's `mesh` choice; the paper's when not given).
+/// `--mesh paper|converged` (the schema's `mesh` choice; its default, converged, when not given).
 pub fn mesh_from_args(args: &Args, schema: &InputSchema) -> Result<Transcription, String> {
     let m = &schema.mesh;
     let word = args.string(m.flag).unwrap_or_else(|| m.default.to_string());
