@@ -251,10 +251,11 @@ impl Default for Planner {
     }
 }
 
-/// The shared benchmark set (`hipspine bench`) timed in this browser: `{name: median_ms}`.
+/// The shared benchmark set (`hipspine bench`: the paper mesh's rows and the planner's
+/// default mesh's beside them) timed in this browser: `{name: median_ms}`.
 #[wasm_bindgen]
 pub fn run_benchmarks() -> Result<JsValue, JsError> {
-    let timings = crate::bench::run(&now_ms, true);
+    let timings = crate::bench::run_with_meshes(&now_ms, true, &[crate::planner::schema_mesh::PLANNER_MESH]);
     let map: std::collections::BTreeMap<String, f64> = timings.into_iter().map(|t| (t.name, t.median_ms)).collect();
     to_js(&map)
 }
