@@ -47,8 +47,9 @@ impl MeshChoices {
 }
 
 /// What the planner solves when a request, a link or a command does not name a mesh: the
-/// mesh-converged transcription (issue #17: on 25 segments within 0.3° of the 200-segment answer
-/// on every Table 10 spine; docs/sit-to-stand.md, "The default mesh"). The core's
+/// mesh-converged transcription (issue #17: on 25 segments within 0.06° of the 100-segment answer
+/// on every Table 10 spine, and within 0.3° of 200 wherever that run finds the same optimum;
+/// docs/sit-to-stand.md, "The default mesh"). The core's
 /// `StsSettings::default()` stays the paper's problem, the one the reproduction tests pin.
 pub const PLANNER_MESH: Transcription = Transcription::Converged;
 
@@ -64,7 +65,7 @@ pub fn mesh_choices() -> MeshChoices {
             name: t.name(),
             label: "Converged (Hermite–Simpson, default)",
             help: format!(
-                "Hermite–Simpson collocation with the grid split at seat-off, NLP tolerance {CONVERGED_NLP_TOLERANCE:e}: on 25 segments within 0.3° of the 200-segment answer on every Table 10 spine (normal spine 104.4° peak hip flexion); a cold solve costs about three times the paper's, a warm re-solve about twice."
+                "Hermite–Simpson collocation with the grid split at seat-off, NLP tolerance {CONVERGED_NLP_TOLERANCE:e}: on 25 segments within 0.1° of the 100-segment answer on every Table 10 spine (normal spine 104.4° peak hip flexion); a cold solve costs about three times the paper's, a warm re-solve about twice."
             ),
         },
     };
