@@ -220,3 +220,33 @@ fn the_cli_reads_the_mesh_from_the_schema_and_says_which_it_solved() {
     assert_eq!(v["mesh"], "paper");
     assert!(v["peak_hip_flexion_deg"].as_f64().unwrap() < 100.0, "{}", v["peak_hip_flexion_deg"]);
 }
+
+#[test]
+fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_solves_hessian() {
+    // The one failure of the exact warm start seen: the pick-up (docs/activities.md), its reach
+    // start, on the
+    // converged transcription, normal spine, stiffness +0.1 (the planner solves the pick-up on
+    // the paper's; this builds it on the converged one). The exact warm start does not converge
+    // within EXACT_WARM_START_ITERATIONS (alone it ran to the iteration limit of 500); the same
+    // start with the Gauss–Newton-plus-constraints Hessian converges.
+    use hipspine::activity::{build_activity_problem_from, Activity, ReachStart, TaskSettings};
+    use hipspine::sts::EXACT_WARM_START_ITERATIONS;
+    let task = TaskSettings::default();
+    let s = converged();
+    let mut sts = SitToStand::with_builder(Box::new(move |sc: &Scenario, st: &StsSettings| {
+        build_activity_problem_from(Activity::PickUp, &TaskSettings::default(), sc, st, ReachStart::Reach)
+    }));
+    let sc = task.scenario_for(Activity::PickUp, &Scenario::named("normal").unwrap());
+    let cold = sts.solve(&sc, &s).unwrap();
+    assert_eq!(cold.result.status, "converged", "{:?}", cold.attempts);
+    let stepped = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..sc.clone() };
+    let warm = sts.solve_warm(&stepped, &s, &cold).unwrap();
+    eprintln!("{:?}", warm.attempts);
+    assert_eq!(warm.result.status, "converged", "{:?}", warm.attempts);
+    let kinds: Vec<&str> = warm.attempts.iter().map(|a| a.kind).collect();
+    assert_eq!(kinds, vec!["exact warm", "warm"]);
+    assert_eq!(warm.attempts[0].iterations, EXACT_WARM_START_ITERATIONS);
+    assert_ne!(warm.attempts[0].status, "converged");
+    assert_eq!(warm.result.iterations, warm.attempts[0].iterations + warm.attempts[1].iterations);
+    assert_eq!(warm.problem.options.hessian, HessianMode::GaussNewtonConstraints);
+}

@@ -77,6 +77,14 @@ pub const POLISH_ITERATIONS: usize = 60;
 /// stiff spine another answer (docs/sit-to-stand.md, "The converged mesh in the planner").
 pub const CONVERGED_COLD_ATTEMPT_ITERATIONS: usize = 200;
 
+/// [`Transcription::Converged`]: iterations a warm re-solve gets with the exact Hessian
+/// (`HessianMode::ExactTape`) before it is run again from the same start with the cold solve's
+/// Hessian. Measured: 2–3 iterations after a stiffness step on the eight Table 10 spines, 2 along
+/// a stiffness walk, 15 for a radiograph edit's normal-spine reference; the one failure seen
+/// (the pick-up on this transcription, normal spine, +0.1: the iteration limit of 500) converges
+/// in 36 with the Gauss–Newton-plus-constraints Hessian (docs/sit-to-stand.md).
+pub const EXACT_WARM_START_ITERATIONS: usize = 20;
+
 /// The iteration cap of a first cold attempt (and of each neighbouring grid and continuation)
 /// of [`SitToStand::solve`] with `settings`' transcription.
 pub fn cold_attempt_iterations(settings: &StsSettings) -> usize {
@@ -869,12 +877,30 @@ impl SitToStand {
         let mut problem = self.build(scenario, settings)?;
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
             && (previous.problem.bounds.final_time.upper - problem.bounds.final_time.upper).abs() < 1e-12;
-        let ocp = if same_structure {
-            if settings.transcription == Transcription::Converged {
-                // Near the solution Newton's local convergence is what a warm re-solve needs:
-                // the exact Hessian (docs/sit-to-stand.md, "Warm re-solves on the converged mesh").
-                problem.options.hessian = HessianMode::ExactTape;
+        let mut attempts = Vec::new();
+        let ocp = if same_structure && settings.transcription == Transcription::Converged {
+            // Near the solution Newton's local convergence is what a warm re-solve needs: the
+            // exact Hessian (docs/sit-to-stand.md, "Warm re-solves on the converged mesh"), for
+            // at most EXACT_WARM_START_ITERATIONS; if that does not converge, the same warm start
+            // again with the cold solve's Hessian, in the iterations left.
+            let limit = problem.options.nlp.max_iterations;
+            let mut exact = problem.clone();
+            exact.options.hessian = HessianMode::ExactTape;
+            exact.options.nlp.max_iterations = EXACT_WARM_START_ITERATIONS.min(limit);
+            let first = self.run(&exact, Some(&previous.ocp))?;
+            attempts.push(SolveAttempt::of("exact warm", &exact, &first));
+            if first.status == SolverStatus::Solved || first.iterations >= limit {
+                exact.options.nlp.max_iterations = limit;
+                problem = exact;
+                first
+            } else {
+                problem.options.nlp.max_iterations = limit - first.iterations;
+                let mut second = self.run(&problem, Some(&previous.ocp))?;
+                problem.options.nlp.max_iterations = limit;
+                second.iterations += first.iterations;
+                second
             }
+        } else if same_structure {
             self.run(&problem, Some(&previous.ocp))?
         } else {
             // carry the joint motion over (rescaled in time), rebuild the fused-angle rows
@@ -898,9 +924,18 @@ impl SitToStand {
             problem.guess = Guess { time: g.time.iter().map(|t| t * scale).collect(), state, control };
             self.run(&problem, None)?
         };
-        let attempt = SolveAttempt::of("warm", &problem, &ocp);
+        match attempts.first() {
+            // the exact warm start converged: one attempt
+            Some(a) if a.iterations == ocp.iterations => attempts[0].kind = "warm",
+            // its fallback: its own iterations (the solution counts both)
+            Some(a) => {
+                let own = ocp.iterations - a.iterations;
+                attempts.push(SolveAttempt { iterations: own, ..SolveAttempt::of("warm", &problem, &ocp) });
+            }
+            None => attempts.push(SolveAttempt::of("warm", &problem, &ocp)),
+        }
         let mut sol = finish(scenario, settings, problem, ocp);
-        sol.attempts = vec![attempt];
+        sol.attempts = attempts;
         Ok(sol)
     }
 }
