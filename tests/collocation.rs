@@ -484,29 +484,38 @@ fn tape_hessian_is_the_whole_lagrangian_hessian() {
     }
 }
 
+/// The dense lower-triangle Hessian of the normal sit-to-stand on 8 segments (paper's settings)
+/// with `hessian` and `threshold`, at its initial point, objective factor `sigma` and multipliers
+/// `scale`·cos(1.3 i); `no_boundary`: the boundary row's multiplier 0 (its curvature is added
+/// whatever the multiplier).
+fn sts_dense_hessian(hessian: HessianMode, threshold: f64, sigma: f64, scale: f64, no_boundary: bool) -> Vec<Vec<f64>> {
+    let sc = hipspine::sts::Scenario { segments: 8, ..hipspine::sts::Scenario::named("normal").unwrap() };
+    let mut p = hipspine::sts::build_problem(&sc, &Default::default()).unwrap();
+    p.options.hessian = hessian;
+    p.options.curvature_threshold = threshold;
+    let tr = Transcription::new(&p);
+    let (n, m) = (tr.n_variables(), tr.n_constraints());
+    let mut z = vec![0.0; n];
+    tr.initial_point(&mut z);
+    let mut lambda: Vec<f64> = (0..m).map(|i| scale * ((i as f64) * 1.3).cos()).collect();
+    if no_boundary {
+        lambda[m - 1] = 0.0;
+    }
+    let hs = tr.hessian_structure();
+    let mut hv = vec![0.0; hs.len()];
+    tr.hessian_values(&z, sigma, &lambda, &mut hv);
+    let mut dense = vec![vec![0.0; n]; n];
+    for (k, &(r, c)) in hs.iter().enumerate() {
+        dense[r][c] += hv[k];
+    }
+    dense
+}
+
 #[test]
 fn constraint_curvature_hessian_is_not_exact_where_the_residuals_are_curved() {
     // The test above is not vacuous: on the sit-to-stand at σ ≠ 0 the residuals' curvature
     // is what separates the two tape modes.
-    let values = |hessian: HessianMode| {
-        let sc = hipspine::sts::Scenario { segments: 8, ..hipspine::sts::Scenario::named("normal").unwrap() };
-        let mut p = hipspine::sts::build_problem(&sc, &Default::default()).unwrap();
-        p.options.hessian = hessian;
-        p.options.curvature_threshold = 0.0;
-        let tr = Transcription::new(&p);
-        let (n, m) = (tr.n_variables(), tr.n_constraints());
-        let mut z = vec![0.0; n];
-        tr.initial_point(&mut z);
-        let lambda: Vec<f64> = (0..m).map(|i| ((i as f64) * 1.3).cos()).collect();
-        let hs = tr.hessian_structure();
-        let mut hv = vec![0.0; hs.len()];
-        tr.hessian_values(&z, 0.7, &lambda, &mut hv);
-        let mut dense = vec![vec![0.0; n]; n];
-        for (k, &(r, c)) in hs.iter().enumerate() {
-            dense[r][c] += hv[k];
-        }
-        dense
-    };
+    let values = |hessian: HessianMode| sts_dense_hessian(hessian, 0.0, 0.7, 1.0, false);
     let gnc = values(HessianMode::GaussNewtonConstraints);
     let full = values(HessianMode::ExactTape);
     let largest = gnc.iter().flatten().zip(full.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
@@ -517,27 +526,7 @@ fn constraint_curvature_hessian_is_not_exact_where_the_residuals_are_curved() {
 fn constraint_curvature_threshold_leaves_the_gauss_newton_block_alone() {
     // With every multiplier below the threshold no row adds curvature: the values are the
     // Gauss–Newton ones on the Gauss–Newton pattern, zero elsewhere.
-    let values = |hessian: HessianMode, threshold: f64| {
-        let sc = hipspine::sts::Scenario { segments: 8, ..hipspine::sts::Scenario::named("normal").unwrap() };
-        let mut p = hipspine::sts::build_problem(&sc, &Default::default()).unwrap();
-        p.options.hessian = hessian;
-        p.options.curvature_threshold = threshold;
-        let tr = Transcription::new(&p);
-        let (n, m) = (tr.n_variables(), tr.n_constraints());
-        let mut z = vec![0.0; n];
-        tr.initial_point(&mut z);
-        let mut lambda: Vec<f64> = (0..m).map(|i| 1e-3 * ((i as f64) * 1.3).cos()).collect();
-        // The boundary row's curvature is added whatever its multiplier (one small block).
-        lambda[m - 1] = 0.0;
-        let hs = tr.hessian_structure();
-        let mut hv = vec![0.0; hs.len()];
-        tr.hessian_values(&z, 1.0, &lambda, &mut hv);
-        let mut dense = vec![vec![0.0; n]; n];
-        for (k, &(r, c)) in hs.iter().enumerate() {
-            dense[r][c] += hv[k];
-        }
-        dense
-    };
+    let values = |hessian: HessianMode, threshold: f64| sts_dense_hessian(hessian, threshold, 1.0, 1e-3, true);
     let gn = values(HessianMode::GaussNewton, 0.0);
     let skipped = values(HessianMode::GaussNewtonConstraints, 1e9);
     let kept = values(HessianMode::GaussNewtonConstraints, 0.0);

@@ -731,10 +731,7 @@ impl SitToStand {
         attempts.push(SolveAttempt::of("polish", &problem, &polished));
         polished.iterations += spent;
         if polished.status == SolverStatus::Solved {
-            problem.options.nlp.max_iterations = settings.max_iterations;
-            let mut sol = finish(scenario, settings, problem, polished);
-            sol.attempts = attempts;
-            return Ok(sol);
+            return Ok(finish_with(scenario, settings, problem, polished, attempts));
         }
         let mut cold = cold;
         cold.result.iterations = polished.iterations;
@@ -770,10 +767,7 @@ impl SitToStand {
             spent += ocp.iterations;
             if ocp.status == SolverStatus::Solved {
                 ocp.iterations = spent;
-                problem.options.nlp.max_iterations = budget;
-                let mut sol = finish(scenario, settings, problem, ocp);
-                sol.attempts = attempts;
-                return Ok(sol);
+                return Ok(finish_with(scenario, settings, problem, ocp, attempts));
             }
         }
         let n = scenario.segments;
@@ -795,20 +789,16 @@ impl SitToStand {
                     spent += ocp.iterations;
                     if ocp.status == SolverStatus::Solved {
                         ocp.iterations = spent;
-                        problem.options.nlp.max_iterations = budget;
-                        let mut sol = finish(scenario, settings, problem, ocp);
-                        sol.attempts = attempts;
-                        return Ok(sol);
+                        return Ok(finish_with(scenario, settings, problem, ocp, attempts));
                     }
                 }
             }
         }
-        problem.options.nlp.max_iterations = budget;
-        let mut sol = finish(scenario, settings, problem, first);
-        sol.result.iterations = spent;
         // the first attempt's status as recorded ("stalled" when the stall detector stopped it)
-        sol.result.status = attempts[0].status;
-        sol.attempts = attempts;
+        let status = attempts[0].status;
+        let mut sol = finish_with(scenario, settings, problem, first, attempts);
+        sol.result.iterations = spent;
+        sol.result.status = status;
         Ok(sol)
     }
 
@@ -829,10 +819,8 @@ impl SitToStand {
             problem.options.nlp = SolverOptions { tolerance: settings.nlp_tolerance(), max_iterations: settings.max_iterations, ..o };
         }
         let ocp = self.run(&problem, None)?;
-        let attempt = SolveAttempt::of("direct", &problem, &ocp);
-        let mut sol = finish(scenario, settings, problem, ocp);
-        sol.attempts = vec![attempt];
-        Ok(sol)
+        let attempts = vec![SolveAttempt::of("direct", &problem, &ocp)];
+        Ok(finish_with(scenario, settings, problem, ocp, attempts))
     }
 
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
@@ -877,8 +865,7 @@ impl SitToStand {
         let mut problem = self.build(scenario, settings)?;
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
             && (previous.problem.bounds.final_time.upper - problem.bounds.final_time.upper).abs() < 1e-12;
-        let mut attempts = Vec::new();
-        let ocp = if same_structure && settings.transcription == Transcription::Converged {
+        let (ocp, attempts) = if same_structure && settings.transcription == Transcription::Converged {
             // Near the solution Newton's local convergence is what a warm re-solve needs: the
             // exact Hessian (docs/sit-to-stand.md, "Warm re-solves on the converged mesh"), for
             // at most EXACT_WARM_START_ITERATIONS; if that does not converge, the same warm start
@@ -888,20 +875,22 @@ impl SitToStand {
             exact.options.hessian = HessianMode::ExactTape;
             exact.options.nlp.max_iterations = EXACT_WARM_START_ITERATIONS.min(limit);
             let first = self.run(&exact, Some(&previous.ocp))?;
-            attempts.push(SolveAttempt::of("exact warm", &exact, &first));
             if first.status == SolverStatus::Solved || first.iterations >= limit {
-                exact.options.nlp.max_iterations = limit;
                 problem = exact;
-                first
+                let attempts = vec![SolveAttempt::of("warm", &problem, &first)];
+                (first, attempts)
             } else {
                 problem.options.nlp.max_iterations = limit - first.iterations;
                 let mut second = self.run(&problem, Some(&previous.ocp))?;
-                problem.options.nlp.max_iterations = limit;
+                // each attempt its own iterations; the solution counts both
+                let attempts = vec![SolveAttempt::of("exact warm", &exact, &first), SolveAttempt::of("warm", &problem, &second)];
                 second.iterations += first.iterations;
-                second
+                (second, attempts)
             }
         } else if same_structure {
-            self.run(&problem, Some(&previous.ocp))?
+            let ocp = self.run(&problem, Some(&previous.ocp))?;
+            let attempts = vec![SolveAttempt::of("warm", &problem, &ocp)];
+            (ocp, attempts)
         } else {
             // carry the joint motion over (rescaled in time), rebuild the fused-angle rows
             let g = previous.ocp.as_guess(2 * problem.options.method.n_points(problem.options.segments));
@@ -922,26 +911,25 @@ impl SitToStand {
                 row.iter_mut().for_each(|v| *v /= scale.powi(3));
             }
             problem.guess = Guess { time: g.time.iter().map(|t| t * scale).collect(), state, control };
-            self.run(&problem, None)?
+            let ocp = self.run(&problem, None)?;
+            let attempts = vec![SolveAttempt::of("warm", &problem, &ocp)];
+            (ocp, attempts)
         };
-        match attempts.first() {
-            // the exact warm start converged: one attempt
-            Some(a) if a.iterations == ocp.iterations => attempts[0].kind = "warm",
-            // its fallback: its own iterations (the solution counts both)
-            Some(a) => {
-                let own = ocp.iterations - a.iterations;
-                attempts.push(SolveAttempt { iterations: own, ..SolveAttempt::of("warm", &problem, &ocp) });
-            }
-            None => attempts.push(SolveAttempt::of("warm", &problem, &ocp)),
-        }
-        let mut sol = finish(scenario, settings, problem, ocp);
-        sol.attempts = attempts;
-        Ok(sol)
+        Ok(finish_with(scenario, settings, problem, ocp, attempts))
     }
 }
 
 fn deg(v: f64) -> f64 {
     v.to_degrees()
+}
+
+/// [`finish`] with the NLP runs behind the solution, the problem's iteration limit back at the
+/// settings' (a solve's attempts run under smaller caps).
+fn finish_with(scenario: &Scenario, settings: &StsSettings, mut problem: OcpProblem<StsFunctions>, ocp: OcpSolution, attempts: Vec<SolveAttempt>) -> StsSolution {
+    problem.options.nlp.max_iterations = settings.max_iterations;
+    let mut sol = finish(scenario, settings, problem, ocp);
+    sol.attempts = attempts;
+    sol
 }
 
 fn finish(scenario: &Scenario, settings: &StsSettings, problem: OcpProblem<StsFunctions>, ocp: OcpSolution) -> StsSolution {
