@@ -71,29 +71,12 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
     out.push(Timing { name: "NLP solver, 10-joint problem, warm".into(), median_ms: median(warm), note: format!("{warm_it} iterations") });
 
     let settings = StsSettings::default();
-    let normal = Scenario::named("normal").expect("built in");
-    let mut stiffer = normal.clone();
-    stiffer.stiffness_factor = 1.1;
-    let (mut cold, mut warm) = (Vec::new(), Vec::new());
-    let (mut cold_it, mut warm_it, mut status) = (0, 0, String::new());
-    let mut last = None;
-    for _ in 0..3 {
-        let mut sts = SitToStand::new();
-        let t = now();
-        let c = sts.solve(&normal, &settings).expect("valid scenario");
-        cold.push(now() - t);
-        let t = now();
-        let w = sts.solve_warm(&stiffer, &settings, &c).expect("valid scenario");
-        warm.push(now() - t);
-        cold_it = c.result.iterations;
-        warm_it = w.result.iterations;
-        status = format!("{} / {}", c.result.status, w.result.status);
-        last = Some(c);
-    }
-    out.push(Timing { name: "sit-to-stand normal, cold".into(), median_ms: median(cold), note: format!("{cold_it} iterations ({status})") });
-    out.push(Timing { name: "sit-to-stand, warm after stiffness +0.1".into(), median_ms: median(warm), note: format!("{warm_it} iterations") });
+    let (normal, stiffer) = normal_and_stiffer();
+    let (timings, sol) = sts_cold_warm_timings(now, &settings, "", false);
+    out.extend(timings);
 
-    if let Some(sol) = last {
+    // the cup analyses over the last cold motion
+    {
         let motion = sol.result.hip_motion().expect("a solved motion is valid");
         let implant = Implant::default();
         let scan = time_reps(now, 9, 3, || {
@@ -228,6 +211,47 @@ fn activity_cold_and_warm(
     (median(cold), median(warm), notes)
 }
 
+/// The benchmarks' patient: the normal spine, and the same spine after a stiffness step of +0.1.
+fn normal_and_stiffer() -> (Scenario, Scenario) {
+    let normal = Scenario::named("normal").expect("built in");
+    let stiffer = Scenario { stiffness_factor: 1.1, ..normal.clone() };
+    (normal, stiffer)
+}
+
+/// The normal spine's sit-to-stand with `settings`: a cold solve and the warm re-solve after a
+/// stiffness step of +0.1, three times each; the two timings (named with `suffix`, their notes
+/// with the peak hip flexion when `with_peak`) and the last cold solution.
+fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str, with_peak: bool) -> (Vec<Timing>, crate::sts::StsSolution) {
+    let (normal, stiffer) = normal_and_stiffer();
+    let (mut cold, mut warm) = (Vec::new(), Vec::new());
+    let mut last = None;
+    for _ in 0..3 {
+        let mut sts = SitToStand::new();
+        let t = now();
+        let c = sts.solve(&normal, settings).expect("valid scenario");
+        cold.push(now() - t);
+        let t = now();
+        let w = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
+        warm.push(now() - t);
+        last = Some((c, w));
+    }
+    let (c, w) = last.expect("three runs");
+    let peak = |deg: f64| if with_peak { format!(", peak hip flexion {deg:.2}°") } else { String::new() };
+    let timings = vec![
+        Timing {
+            name: format!("sit-to-stand normal, cold{suffix}"),
+            median_ms: median(cold),
+            note: format!("{} iterations ({} / {}){}", c.result.iterations, c.result.status, w.result.status, peak(c.result.peak_hip_flexion_deg)),
+        },
+        Timing {
+            name: format!("sit-to-stand, warm after stiffness +0.1{suffix}"),
+            median_ms: median(warm),
+            note: format!("{} iterations{}", w.result.iterations, peak(w.result.peak_hip_flexion_deg)),
+        },
+    ];
+    (timings, c)
+}
+
 /// [`run`], then for each transcription of `meshes` other than the paper's (the one [`run`]
 /// times) the sit-to-stand cold solve, the warm re-solve after a stiffness step of +0.1 and (with
 /// `include_table10`) Table 10 again, named "… (converged mesh)": both meshes side by side in one
@@ -237,33 +261,7 @@ pub fn run_with_meshes(now: &dyn Fn() -> f64, include_table10: bool, meshes: &[c
     for &t in meshes.iter().filter(|t| !t.is_paper()) {
         let settings = StsSettings { transcription: t, ..StsSettings::default() };
         let suffix = format!(" ({} mesh)", t.name());
-        let normal = Scenario::named("normal").expect("built in");
-        let stiffer = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..normal.clone() };
-        let (mut cold, mut warm) = (Vec::new(), Vec::new());
-        let (mut cold_it, mut warm_it, mut status, mut peak) = (0, 0, String::new(), (0.0, 0.0));
-        for _ in 0..3 {
-            let mut sts = SitToStand::new();
-            let t0 = now();
-            let c = sts.solve(&normal, &settings).expect("valid scenario");
-            cold.push(now() - t0);
-            let t0 = now();
-            let w = sts.solve_warm(&stiffer, &settings, &c).expect("valid scenario");
-            warm.push(now() - t0);
-            cold_it = c.result.iterations;
-            warm_it = w.result.iterations;
-            status = format!("{} / {}", c.result.status, w.result.status);
-            peak = (c.result.peak_hip_flexion_deg, w.result.peak_hip_flexion_deg);
-        }
-        out.push(Timing {
-            name: format!("sit-to-stand normal, cold{suffix}"),
-            median_ms: median(cold),
-            note: format!("{cold_it} iterations ({status}), peak hip flexion {:.2}°", peak.0),
-        });
-        out.push(Timing {
-            name: format!("sit-to-stand, warm after stiffness +0.1{suffix}"),
-            median_ms: median(warm),
-            note: format!("{warm_it} iterations, peak hip flexion {:.2}°", peak.1),
-        });
+        out.extend(sts_cold_warm_timings(now, &settings, &suffix, true).0);
         if include_table10 {
             out.extend(table10_timings(now, &settings, &suffix));
         }

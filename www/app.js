@@ -66,15 +66,7 @@ function buildControls(schema) {
         row.append(label, input);
         box.append(row);
       }
-      const err = document.createElement('p');
-      err.id = `err-${f.name}`;
-      err.className = 'error';
-      err.setAttribute('role', 'alert');
-      err.hidden = true;
-      const help = document.createElement('p');
-      help.id = `help-${f.name}`;
-      help.className = 'help';
-      box.append(err, help);
+      box.append(...fieldMessages(f.name));
     }
     const label = document.querySelector(`label[for="${f.name}"]`);
     label.firstChild.textContent = f.label;
@@ -127,6 +119,20 @@ function writeFragment() {
   p.set('fused', [...document.querySelectorAll('input[name=fused]:checked')].map((c) => c.value).join(','));
   if (window.fragmentExtras) for (const [k, v] of window.fragmentExtras()) p.set(k, v); // www/activities.js
   history.replaceState(null, '', '#' + p.toString());
+}
+
+// The two paragraphs under an input `name`: its error (`err-name`, an alert, hidden until there
+// is one) and its help (`help-name`). Also used by www/mesh.js.
+function fieldMessages(name) {
+  const err = document.createElement('p');
+  err.id = `err-${name}`;
+  err.className = 'error';
+  err.setAttribute('role', 'alert');
+  err.hidden = true;
+  const help = document.createElement('p');
+  help.id = `help-${name}`;
+  help.className = 'help';
+  return [err, help];
 }
 
 function readFragment() {

@@ -24,15 +24,7 @@ function meshBuild(schema) {
     select.id = m.name;
     select.setAttribute('aria-describedby', `help-${m.name} err-${m.name}`);
     row.append(label, select);
-    const err = document.createElement('p');
-    err.id = `err-${m.name}`;
-    err.className = 'error';
-    err.setAttribute('role', 'alert');
-    err.hidden = true;
-    const help = document.createElement('p');
-    help.id = `help-${m.name}`;
-    help.className = 'help';
-    box.append(row, err, help);
+    box.append(row, ...fieldMessages(m.name)); // www/app.js
     select.addEventListener('change', () => {
       meshHelp(m);
       if (typeof onInputsChanged === 'function') onInputsChanged();
