@@ -40,8 +40,8 @@ fn a_radiograph_edit_warm_starts_the_reference_and_changes_nothing_else() {
 
 #[test]
 fn on_the_converged_mesh_a_radiograph_edit_warm_starts_the_reference_and_changes_nothing_else() {
-    // The converged mesh (the planner's default). Measured (a print of each reference's
-    // objective in `PlannerSession::solve_reference`): the warm references take 15, 2, 2 and 3
+    // The converged mesh (the planner's default). Measured (`cargo test --test warm_reference
+    // -- --nocapture` prints each reference's objective): the warm references take 15, 2, 2 and 3
     // iterations, the cold ones 33–40. On the second and third edits they agree to 0.01°; on
     // the first and the last the cold solve ends on another stationary point, 0.29° of hip
     // flexion, 0.37° of pelvic tilt and 1.44° of lordosis away, and the warm one is the better
@@ -84,6 +84,16 @@ fn warm_and_cold_references(mesh: &str, bounds: [f64; 3]) {
         // FINDING_RESOLUTION_DEG); the lordosis, a sum of six levels, by about twice that.
         // Measured on these edits (paper's mesh): at most 0.06° of hip flexion and pelvic tilt,
         // 0.12° of lordosis.
+        // which reference is the better optimum: where the two differ beyond the 0.1°
+        // resolution, the warm one's objective is the lower
+        let (ra, rb) = (warm.reference_result().unwrap(), cold.reference_result().unwrap());
+        eprintln!(
+            "request {i}: reference objective warm {:.7} ({} iterations), cold {:.7} ({} iterations)",
+            ra.objective, ra.iterations, rb.objective, rb.iterations
+        );
+        if max_abs_diff(reference(&a.plots.hip_flexion), reference(&b.plots.hip_flexion)) > 0.1 {
+            assert!(ra.objective < rb.objective, "request {i}: warm {} against cold {}", ra.objective, rb.objective);
+        }
         for (pa, pb, what, bound) in [
             (&a.plots.hip_flexion, &b.plots.hip_flexion, "hip flexion", bounds[0]),
             (&a.plots.pelvic_tilt, &b.plots.pelvic_tilt, "pelvic tilt", bounds[1]),

@@ -213,6 +213,11 @@ impl PlannerSession {
         &self.timings
     }
 
+    /// The normal-spine reference of the last plan (its motion, status and objective), if one.
+    pub fn reference_result(&self) -> Option<&StsResult> {
+        self.reference.as_ref().map(|(_, r)| r)
+    }
+
     /// Warm-start each new normal-spine reference from the last one (`true`, the default) or
     /// solve it cold (`false`, as the session did before; the page benchmark times both).
     pub fn set_warm_reference(&mut self, warm: bool) {

@@ -69,6 +69,7 @@ MODEL_OPTIONS
                        --mu monotone|adaptive|adaptive-probing  the NLP's barrier update
                                        (default: the sit-to-stand's, monotone)
                        --nlp-tolerance X  the NLP tolerance (default the settings' 5e-5)
+                       --mu-init X     the NLP's initial barrier parameter (default 0.1)
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

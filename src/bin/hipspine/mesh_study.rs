@@ -162,6 +162,11 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                 format!("`--nlp-tolerance`: `{v}` is not a number between 1e-12 and 1e-2")
             })?;
     }
+    // `--mu-init X`: the NLP's initial barrier parameter (`SolverOptions::mu_init`, 0.1)
+    let mu_init = match args.string("mu-init") {
+        None => None,
+        Some(v) => Some(v.parse::<f64>().ok().filter(|x| (1e-12..=1e3).contains(x)).ok_or_else(|| format!("`--mu-init`: `{v}` is not a number between 1e-12 and 1e3"))?),
+    };
     args.finish()?;
     if !settings.transcription.is_paper() && methods.iter().any(|m| m != "hermite-simpson") {
         return Err("`--mesh converged` is Hermite–Simpson: give it with `--methods hermite-simpson`".into());
@@ -206,6 +211,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     || custom_hessian
                     || log_dir.is_some()
                     || mu_choice.is_some()
+                    || mu_init.is_some()
                 {
                     let base = if nlp_defaults {
                         SolverOptions::default()
@@ -222,6 +228,9 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                             oracle,
                             ..o.adaptive_mu
                         };
+                    }
+                    if let Some(m) = mu_init {
+                        o.mu_init = m;
                     }
                     if direct && !custom_hessian {
                         sts.solve_direct(&sc, &s, Some(o))
