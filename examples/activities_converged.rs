@@ -4,7 +4,8 @@
 //! converged objective kept, as `ActivitySolver::solve` keeps it), then a warm re-solve after a
 //! stiffness step of +0.1 from it; both transcriptions side by side.
 //!
-//! `cargo run --profile test --example activities_converged [normal,stiff,…]`
+//! `cargo run --profile test --example activities_converged [normal,stiff,…] [paper|converged|both]
+//! [stand-to-sit,seated-reach,pick-up]`
 
 use hipspine::activity::{build_activity_problem_from, Activity, ReachStart, TaskSettings, START_TIE_RELATIVE};
 use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription};
@@ -22,18 +23,29 @@ fn main() {
         None => vec!["normal".into(), "stiff".into()],
     };
     let task = TaskSettings::default();
-    for transcription in [Transcription::Paper, Transcription::Converged] {
+    let transcriptions: Vec<Transcription> = match std::env::args().nth(2).as_deref() {
+        Some("paper") => vec![Transcription::Paper],
+        Some("converged") => vec![Transcription::Converged],
+        _ => vec![Transcription::Paper, Transcription::Converged],
+    };
+    let activities: Vec<Activity> = match std::env::args().nth(3) {
+        Some(list) => list.split(',').map(|n| Activity::parse("activities", n).expect("an activity name")).collect(),
+        None => vec![Activity::StandToSit, Activity::SeatedReach, Activity::PickUp],
+    };
+    for &transcription in &transcriptions {
         let settings = StsSettings { transcription, ..StsSettings::default() };
-        for activity in [Activity::StandToSit, Activity::SeatedReach, Activity::PickUp] {
+        for &activity in &activities {
             let starts: &[ReachStart] = if matches!(activity, Activity::SeatedReach | Activity::PickUp) { &ReachStart::ALL } else { &[ReachStart::Reach] };
             for name in &names {
                 let sc = task.scenario_for(activity, &Scenario::named(name).expect("a Table 10 name"));
                 let t = Instant::now();
                 let mut best: Option<(ReachStart, StsSolution)> = None;
                 let mut spent = 0;
+                let mut per_start = Vec::new();
                 for &start in starts {
                     let s = solver(activity, start).solve(&sc, &settings).expect("valid scenario");
                     spent += s.result.iterations;
+                    per_start.push(format!("{}:{}/{} J {:.5}", start.name(), s.result.status.as_str(), s.result.iterations, s.result.objective));
                     let better = match &best {
                         None => true,
                         Some((_, b)) => s.result.status.is_converged() && (!b.result.status.is_converged() || s.result.objective < b.result.objective * (1.0 - START_TIE_RELATIVE)),
@@ -50,7 +62,7 @@ fn main() {
                 let warm_ms = t.elapsed().as_secs_f64() * 1e3;
                 let attempts: Vec<String> = warm.attempts.iter().map(|a| format!("{}:{}/{}", a.kind, a.status.as_str(), a.iterations)).collect();
                 println!(
-                    "{:9} {:13} {name:22} cold {:16} {:4} it {:6.0} ms peak {:7.2} | warm +0.1 {:16} {:3} it {:6.0} ms peak {:7.2} [{}]",
+                    "{:9} {:13} {name:22} cold {:16} {:4} it {:6.0} ms peak {:7.2} | warm +0.1 {:16} {:3} it {:6.0} ms peak {:7.2} [{}] starts [{}]",
                     transcription.name(),
                     activity.name(),
                     cold.result.status.as_str(),
@@ -61,7 +73,8 @@ fn main() {
                     warm.result.iterations,
                     warm_ms,
                     warm.result.peak_hip_flexion_deg,
-                    attempts.join(" ")
+                    attempts.join(" "),
+                    per_start.join(", ")
                 );
             }
         }

@@ -71,7 +71,6 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
     out.push(Timing { name: "NLP solver, 10-joint problem, warm".into(), median_ms: median(warm), note: format!("{warm_it} iterations") });
 
     let settings = StsSettings::default();
-    let (normal, stiffer) = normal_and_stiffer();
     let (timings, sol) = sts_cold_warm_timings(now, &settings, "", false);
     out.extend(timings);
 
@@ -142,11 +141,7 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
         }
         out.push(Timing { name: "cohort of 8 patients (batch: fit, motion, cup)".into(), median_ms: ms, note });
     }
-    for activity in crate::activity::Activity::ALL.into_iter().filter(|a| *a != crate::activity::Activity::SitToStand) {
-        let (cold, warm, note) = activity_cold_and_warm(now, activity, &normal, &stiffer, &settings);
-        out.push(Timing { name: format!("{}, normal, cold", activity.name()), median_ms: cold, note: note.0 });
-        out.push(Timing { name: format!("{}, warm after stiffness +0.1", activity.name()), median_ms: warm, note: note.1 });
-    }
+    out.extend(activity_timings(now, &settings, ""));
     if include_table10 {
         out.extend(table10_timings(now, &settings, ""));
     }
@@ -181,6 +176,19 @@ fn table10_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) 
             }
         })
         .collect()
+}
+
+/// Each activity but the sit-to-stand: cold for the normal spine, warm after a stiffness step
+/// of +0.1 (`suffix` ends the names, e.g. " (converged mesh)").
+fn activity_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) -> Vec<Timing> {
+    let (normal, stiffer) = normal_and_stiffer();
+    let mut out = Vec::new();
+    for activity in crate::activity::Activity::ALL.into_iter().filter(|a| *a != crate::activity::Activity::SitToStand) {
+        let (cold, warm, note) = activity_cold_and_warm(now, activity, &normal, &stiffer, settings);
+        out.push(Timing { name: format!("{}, normal, cold{suffix}", activity.name()), median_ms: cold, note: note.0 });
+        out.push(Timing { name: format!("{}, warm after stiffness +0.1{suffix}", activity.name()), median_ms: warm, note: note.1 });
+    }
+    out
 }
 
 /// Median cold solve of `activity` for `normal` and warm re-solve for `stiffer` (ms, three runs),
@@ -262,6 +270,7 @@ pub fn run_with_meshes(now: &dyn Fn() -> f64, include_table10: bool, meshes: &[c
         let settings = StsSettings { transcription: t, ..StsSettings::default() };
         let suffix = format!(" ({} mesh)", t.name());
         out.extend(sts_cold_warm_timings(now, &settings, &suffix, true).0);
+        out.extend(activity_timings(now, &settings, &suffix));
         if include_table10 {
             out.extend(table10_timings(now, &settings, &suffix));
         }

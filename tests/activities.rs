@@ -342,18 +342,26 @@ fn warm_start_of_an_activity_after_a_stiffness_change_needs_fewer_iterations() {
 /// sit-to-stand's physical checks ([`physical_check_failures`]) but the documented
 /// [`INFEASIBLE`] cases, which say so. Prints one line per case (peak hip flexion, iterations).
 fn eight_spines_on(segments: usize) {
+    eight_spines_with(segments, &StsSettings::default());
+}
+
+/// [`eight_spines_on`] with `settings` (its transcription); the solutions, keyed by activity and
+/// spine.
+fn eight_spines_with(segments: usize, settings: &StsSettings) -> BTreeMap<(Activity, String), ActivitySolution> {
     let mut jobs = Vec::new();
     for name in SCENARIO_NAMES {
         for a in NEW {
             jobs.push((a, Scenario { segments, ..Scenario::named(name).unwrap() }));
         }
     }
-    let out = solve_all(&jobs, &StsSettings::default(), &TaskSettings::default(), 2);
+    let out = solve_all(&jobs, settings, &TaskSettings::default(), 2);
     let mut wrong = Vec::new();
+    let mut solved = BTreeMap::new();
+    let mesh = settings.transcription.name();
     for ((a, sc), r) in jobs.iter().zip(out) {
         let r = r.unwrap();
         let res = &r.result.result;
-        eprintln!("{segments:3} segments  {:<22} {:<13} {:<10} {:6.1}° ({} it.)", sc.name, a.name(), res.status, res.peak_hip_flexion_deg, res.iterations);
+        eprintln!("{segments:3} segments {mesh:9} {:<22} {:<13} {:<10} {:6.2}° ({} it.)", sc.name, a.name(), res.status, res.peak_hip_flexion_deg, res.iterations);
         if INFEASIBLE.contains(&(*a, sc.name.as_str())) {
             if res.status.is_converged() {
                 wrong.push(format!("{} {} on {segments} segments converges now", a.name(), sc.name));
@@ -361,8 +369,42 @@ fn eight_spines_on(segments: usize) {
             continue;
         }
         wrong.extend(physical_check_failures(*a, &sc.name, &r));
+        solved.insert((*a, sc.name.clone()), r);
     }
     assert!(wrong.is_empty(), "unexpected: {wrong:#?}");
+    solved
+}
+
+/// The planner's default mesh (`Transcription::Converged`, which every activity takes since the
+/// union compares motions of one mesh): every new activity converges for the eight spines and
+/// passes the physical checks; the lowering keeps the paper's finding (every stiff or fused spine
+/// flexes the hip more than the normal one); from the low chair every spine reaches the hip's
+/// range; each motion's peak lies at or above
+/// the paper's transcription's, as the sit-to-stand's does (docs/activities.md, "On the converged
+/// transcription").
+#[test]
+fn on_the_converged_mesh_every_activity_converges_for_the_eight_spines() {
+    let settings = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+    let conv = eight_spines_with(hipspine::sts::scenario::DEFAULT_SEGMENTS, &settings);
+    let peak = |a: Activity, name: &str| conv[&(a, name.to_string())].result.result.peak_hip_flexion_deg;
+    for name in &SCENARIO_NAMES[1..] {
+        let a = Activity::StandToSit;
+        assert!(peak(a, name) > peak(a, "normal"), "{a:?}: {name} {:.2}° vs normal {:.2}°", peak(a, name), peak(a, "normal"));
+    }
+    // from the low chair every spine, the normal one too, rises with the hip at the end of its
+    // range (paper's transcription: the normal spine 115.1°), so there the finding cannot show
+    let hip = hipspine::model::JOINT_NAMES.iter().position(|n| *n == "hip").unwrap();
+    let hip_max = hipspine::model::anthropometry::JOINT_RANGE_DEG[hip].1;
+    for name in SCENARIO_NAMES {
+        assert!(peak(Activity::LowChair, name) > hip_max - 0.05, "low chair, {name}: {:.2}° of {hip_max}°", peak(Activity::LowChair, name));
+    }
+    for a in NEW {
+        for name in ["normal", "stiff", "fusion-L3-L2", "fusion-S1-L5-L4"] {
+            let paper = get(a, name).result.result.peak_hip_flexion_deg;
+            // at the hip's 120° bound both meshes agree
+            assert!(peak(a, name) > paper - 0.01, "{a:?} {name}: converged {:.2}° vs paper {paper:.2}°", peak(a, name));
+        }
+    }
 }
 
 #[test]

@@ -109,6 +109,8 @@ test('choosing activities shows their curves, stick figures and the union recomm
     for (const name of CHOSEN.slice(1)) assert.equal(exported.activities.motions[name].peak_hip_flexion_deg, a.views[name].peak_hip_flexion_deg, name);
     assert.equal(exported.activities.motions['sit-to-stand'].peak_hip_flexion_deg, exported.simulation.peak_hip_flexion_deg);
     for (const name of CHOSEN) assert.equal(exported.activities.motions[name].computed_from_current_inputs, true, name);
+    // one mesh for the whole union: every motion on the page's (the converged one by default)
+    for (const name of CHOSEN) assert.equal(exported.activities.motions[name].mesh, 'converged', name);
     const eu = exported.activities.union;
     assert.equal(eu.anteversion_deg, u.anteversion_deg);
     assert.equal(eu.min_aid_deg, u.min_aid_deg);

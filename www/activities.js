@@ -240,7 +240,7 @@ function actExport() {
     const held = name === STS ? actState.sts : actState.views[name];
     const v = held && (name === STS ? held.simulation : held.view);
     if (!v) continue;
-    motions[name] = { status: v.status, converged: v.converged, iterations: v.iterations, segments: v.segments, peak_hip_flexion_deg: v.peak_hip_flexion_deg, summary: v.summary || null, computed_from_current_inputs: held.key === actState.latestKey };
+    motions[name] = { status: v.status, converged: v.converged, iterations: v.iterations, segments: v.segments, mesh: v.mesh, peak_hip_flexion_deg: v.peak_hip_flexion_deg, summary: v.summary || null, computed_from_current_inputs: held.key === actState.latestKey };
   }
   let union = null;
   if (actState.union) {

@@ -225,15 +225,14 @@ impl TaskSettings {
         Scenario { duration_s, ..scenario.clone() }
     }
 
-    /// The sit-to-stand settings of `activity`: the low chair's seat replaces the sitting knee; the
-    /// activities other than the two rises are solved with the paper's transcription.
+    /// The sit-to-stand settings of `activity`: the low chair's seat replaces the sitting knee.
+    /// Every activity is solved on the settings' transcription (the planner's mesh: converged by
+    /// default), so the union of a plan compares motions of one mesh (docs/activities.md, "On
+    /// the converged transcription").
     pub fn settings_for(&self, activity: Activity, settings: &StsSettings) -> StsSettings {
-        // the converged transcription (`sts::Transcription`) was measured on the rise only: the
-        // lowering and the reaches keep the paper's
         match activity {
             Activity::LowChair => StsSettings { sitting_knee_deg: self.low_chair_knee_deg, ..settings.clone() },
-            Activity::SitToStand => settings.clone(),
-            _ => StsSettings { transcription: crate::sts::Transcription::Paper, ..settings.clone() },
+            _ => settings.clone(),
         }
     }
 }
@@ -1072,6 +1071,13 @@ mod tests {
             let reach = p.functions.reach.is_some();
             assert_eq!(reach, matches!(a, Activity::SeatedReach | Activity::PickUp), "{a:?}");
             assert!((p.bounds.final_time.upper - s.duration_s).abs() < 1e-12);
+        }
+        // every activity takes the settings' transcription (one mesh for the whole union)
+        for transcription in crate::sts::Transcription::ALL {
+            let st = StsSettings { transcription, ..StsSettings::default() };
+            for a in Activity::ALL {
+                assert_eq!(task.settings_for(a, &st).transcription, transcription, "{a:?}");
+            }
         }
         // the low chair is the sit-to-stand from its own seat
         let p = build_activity_problem(Activity::LowChair, &task, &sc, &task.settings_for(Activity::LowChair, &StsSettings::default())).unwrap();

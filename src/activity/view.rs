@@ -25,6 +25,8 @@ pub struct ActivityView {
     pub solve_ms: f64,
     pub warm_started: bool,
     pub segments: usize,
+    /// The transcription solved (`motion.mesh`), the sit-to-stand's.
+    pub mesh: crate::sts::Transcription,
     pub time_s: Vec<f64>,
     pub percent_motion: Vec<f64>,
     pub pelvic_tilt_deg: Vec<f64>,
@@ -69,7 +71,8 @@ pub fn describe(r: &ActivityResult) -> String {
 pub struct ActivitySession {
     pub activity: Activity,
     solver: Option<ActivitySolver>,
-    anchor: Option<ActivitySolution>,
+    /// The last converged solution and the transcription it was solved on.
+    anchor: Option<(crate::sts::Transcription, ActivitySolution)>,
     progress: Option<Box<dyn FnMut(usize)>>,
 }
 
@@ -109,7 +112,12 @@ impl ActivitySession {
         let mut warm_started = false;
         let mut spent = 0;
         let mut solved = None;
-        if let Some(anchor) = &self.anchor {
+        // a solution of the other mesh would only be interpolated as a guess: solved cold instead
+        // (as the sit-to-stand's session)
+        if self.anchor.as_ref().is_some_and(|(mesh, _)| *mesh != settings.transcription) {
+            self.anchor = None;
+        }
+        if let Some((_, anchor)) = &self.anchor {
             let capped = StsSettings { max_iterations: WARM_START_ITERATION_CAP, ..settings.clone() };
             let warm = solver.solve_warm(&scenario, &capped, anchor)?;
             if warm.result.result.status.is_converged() {
@@ -127,7 +135,7 @@ impl ActivitySession {
         sol.result.result.iterations += spent;
         sol.result.result.solve_ms = now_ms() - t0;
         if sol.result.result.status.is_converged() {
-            self.anchor = Some(sol.clone());
+            self.anchor = Some((settings.transcription, sol.clone()));
         }
         let r = &sol.result;
         let ankle = sol.solution.problem.functions.model.feet.ankle_height_m;
@@ -149,6 +157,7 @@ impl ActivitySession {
             solve_ms: s.solve_ms,
             warm_started,
             segments: scenario.segments,
+            mesh: settings.transcription,
             time_s: s.time_s.clone(),
             percent_motion: s.percent_motion.clone(),
             pelvic_tilt_deg: s.pelvic_tilt_deg.clone(),
@@ -331,6 +340,29 @@ mod tests {
         let hip_flexion_deg: Vec<f64> =
             (0..n).map(|k| low_deg + (peak_deg - low_deg) * (std::f64::consts::PI * k as f64 / (n - 1) as f64).sin().powi(2)).collect();
         MotionOfActivity { activity, time_s, pelvic_tilt_deg: vec![0.0; n], hip_flexion_deg, status: SolveStatus::Converged, peak_hip_flexion_deg: peak_deg }
+    }
+
+    /// A session that changes mesh solves the new one cold (the other mesh's solution is no warm
+    /// start), then warm-starts on it; each view names its mesh.
+    #[test]
+    fn a_mesh_change_is_solved_cold_and_the_next_plan_on_it_warm() {
+        let clock = || 0.0;
+        let request = |mesh: &str, stiffness: f64| {
+            let mut r = PlanRequest::default();
+            r.motion.mesh = mesh.into();
+            r.motion.segments = 10.0;
+            r.spine.stiffness_factor = stiffness;
+            r
+        };
+        let mut session = ActivitySession::new(Activity::StandToSit);
+        let paper = session.plan(&request("paper", 1.0), &clock).unwrap();
+        assert!(paper.converged && !paper.warm_started && paper.mesh == crate::sts::Transcription::Paper);
+        let cold = session.plan(&request("converged", 1.0), &clock).unwrap();
+        assert!(cold.converged && !cold.warm_started && cold.mesh == crate::sts::Transcription::Converged, "{}", cold.status);
+        // Hermite–Simpson with junctions: more points than the paper's trapezoid on the same grid
+        assert!(cold.time_s.len() > paper.time_s.len());
+        let warm = session.plan(&request("converged", 1.1), &clock).unwrap();
+        assert!(warm.converged && warm.warm_started, "{}", warm.status);
     }
 
     #[test]

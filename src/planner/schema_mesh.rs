@@ -75,7 +75,7 @@ pub fn mesh_choices() -> MeshChoices {
         section: "advanced",
         flag: "mesh",
         label: "Mesh",
-        help: "How the motion is discretised: the mesh-converged transcription (the default), or the paper's coarse trapezoid, which reproduces the paper's Table 10 (docs/sit-to-stand.md, \"The default mesh\"). The other activities are solved with the paper's.",
+        help: "How the motion is discretised: the mesh-converged transcription (the default), or the paper's coarse trapezoid, which reproduces the paper's Table 10 (docs/sit-to-stand.md, \"The default mesh\"). Every chosen activity is solved on the same mesh.",
         default: PLANNER_MESH.name(),
         options: Transcription::ALL.into_iter().map(option).collect(),
     }
