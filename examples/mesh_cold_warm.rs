@@ -58,13 +58,14 @@ fn main() {
             converged += cold.result.status.is_converged() as usize + warm.result.status.is_converged() as usize;
             let attempts: Vec<String> = cold.attempts.iter().map(|a| format!("{}:{}/{}", a.kind, a.status.as_str(), a.iterations)).collect();
             println!(
-                "{} {name:22} {segments:3} | cold {:16} {:4} it {:8.0} ms hip {:7.2} ant {:6.2} [{}] | +0.1 {how:9} {:16} {:3} it {:7.0} ms hip {:7.2} ant {:6.2}",
+                "{} {name:22} {segments:3} | cold {:16} {:4} it {:8.0} ms hip {:7.2} ant {:6.2} J {:.6} [{}] | +0.1 {how:9} {:16} {:3} it {:7.0} ms hip {:7.2} ant {:6.2}",
                 transcription.name(),
                 cold.result.status.as_str(),
                 cold.result.iterations,
                 cold_ms,
                 cold.result.peak_hip_flexion_deg,
                 anteversion(&cold),
+                cold.result.objective,
                 attempts.join(" "),
                 warm.result.status.as_str(),
                 warm.result.iterations,

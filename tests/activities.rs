@@ -407,6 +407,14 @@ fn on_the_converged_mesh_every_activity_converges_for_the_eight_spines() {
     }
 }
 
+/// The converged mesh on the twice-finer grid (50 segments): every new activity converges for the
+/// eight spines and passes the physical checks.
+#[test]
+fn on_the_converged_mesh_every_activity_converges_for_the_eight_spines_on_a_twice_finer_grid() {
+    let settings = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+    eight_spines_with(2 * hipspine::sts::scenario::DEFAULT_SEGMENTS, &settings);
+}
+
 #[test]
 fn every_activity_converges_for_the_eight_spines_on_the_default_grid() {
     eight_spines_on(hipspine::sts::scenario::DEFAULT_SEGMENTS);

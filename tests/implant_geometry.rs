@@ -571,6 +571,7 @@ fn cli_options_given_twice_without_a_value_or_unknown_are_refused_by_name() {
         (vec!["compare", "--measured"], "`--measured` needs a value"),
         // accepted and ignored before
         (vec!["convergence", "--grid", "30"], "`--grid` is not an option of convergence"),
+        (vec!["convergence", "--grids", "10,500"], "`--grids`: `500` is not a number of segments between 8 and 200"),
         (vec!["bench", "--detail", "--json"], "`--detail` prints text reports"),
         // the pair is wrong, not the upper end
         (vec!["optimize-cup", "--inclination-range", "45,40"], "`--inclination-range` is `LO,HI` with LO ≤ HI, got 45,40"),

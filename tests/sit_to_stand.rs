@@ -574,6 +574,31 @@ fn solve_direct_is_one_nlp_run_without_stall_detector_continuation_or_polish() {
     assert_eq!(sol.problem.options.nlp.max_soc, 4, "the solver default, not sts_nlp_options' 1");
 }
 
+/// `hipspine convergence --grids`: the grids given, in their order, each warm-started from the
+/// one before (the branch followed), on the paper's mesh, 8 then 10 segments.
+#[test]
+fn cli_convergence_follows_the_grids_it_is_given() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hipspine"))
+        .args(["convergence", "--grids", "8,10", "--mesh", "paper", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.iter().map(|r| r["segments"].as_u64().unwrap()).collect::<Vec<_>>(), [8, 10]);
+    let direct = hipspine::sts::mesh_convergence(
+        &Scenario { segments: 8, ..Scenario::default() },
+        &StsSettings::default(),
+        &[8, 10],
+    )
+    .unwrap();
+    for (r, d) in rows.iter().zip(&direct) {
+        assert_eq!(r["status"], "converged");
+        assert_eq!(r["iterations"].as_u64().unwrap() as usize, d.iterations);
+        assert!((r["peak_hip_flexion_deg"].as_f64().unwrap() - d.peak_hip_flexion_deg).abs() < 1e-9);
+    }
+}
+
 #[test]
 fn cli_convergence_table10_prints_one_row_per_solve_and_refuses_unknown_methods() {
     let run = |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(args).output().unwrap();

@@ -48,7 +48,8 @@ impl MeshChoices {
 
 /// What the planner solves when a request, a link or a command does not name a mesh: the
 /// mesh-converged transcription (issue #17: on 25 segments within 0.06° of the 100-segment answer
-/// on every Table 10 spine, and within 0.3° of 200 wherever that run finds the same optimum;
+/// on every Table 10 spine, and within 0.3° of 200 on seven: fusion-S1-L5's 140 and 200 find
+/// another solution, 0.9° higher;
 /// docs/sit-to-stand.md, "The default mesh"). The core's
 /// `StsSettings::default()` stays the paper's problem, the one the reproduction tests pin.
 pub const PLANNER_MESH: Transcription = Transcription::Converged;

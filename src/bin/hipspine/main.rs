@@ -42,8 +42,9 @@ MODEL_OPTIONS
   simulate           Predictive sit-to-stand (paper Eq. 8-9): summary, or the full result.
                        --json | --csv  the whole result (time series) instead of the summary
   convergence        Mesh convergence of the sit-to-stand: peak hip flexion, pelvic-tilt range
-                     and objective for 10 … 60 segments. Options as for `simulate` but --grid;
-                     --json.
+                     and objective for 10 … 60 segments, each grid warm-started from the one
+                     before (so it follows one branch of local optima). Options as for
+                     `simulate` but --grid; --json; --grids LIST (8 … 200) instead.
                        --table10       the mesh study instead: the eight Table 10 spines solved
                                        cold on each grid and method (status, first attempt,
                                        iterations, ms, peak hip flexion, recommended anteversion

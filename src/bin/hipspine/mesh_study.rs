@@ -49,6 +49,22 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
     })
 }
 
+/// `--grids LIST` (numbers of segments, 8 … 200, as given), or `default`.
+pub fn grids_from_args(args: &Args, default: &[usize]) -> Result<Vec<usize>, String> {
+    match list(args, "grids") {
+        None => Ok(default.to_vec()),
+        Some(v) => v
+            .iter()
+            .map(|s| {
+                s.parse::<usize>()
+                    .ok()
+                    .filter(|n| (8..=200).contains(n))
+                    .ok_or_else(|| format!("`--grids`: `{s}` is not a number of segments between 8 and 200"))
+            })
+            .collect(),
+    }
+}
+
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
 /// [--hessian gauss-newton|gn-constraints|exact|exact-tape] [--curvature-threshold X]
@@ -117,20 +133,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
             ));
         }
     }
-    let grids: Vec<usize> = match list(&args, "grids") {
-        None => STUDY_GRIDS.to_vec(),
-        Some(v) => v
-            .iter()
-            .map(|s| {
-                s.parse::<usize>()
-                    .ok()
-                    .filter(|n| (8..=200).contains(n))
-                    .ok_or_else(|| {
-                        format!("`--grids`: `{s}` is not a number of segments between 8 and 200")
-                    })
-            })
-            .collect::<Result<_, _>>()?,
-    };
+    let grids = grids_from_args(&args, &STUDY_GRIDS)?;
     let scenarios: Vec<String> = match list(&args, "scenarios") {
         None => SCENARIO_NAMES.iter().map(|s| s.to_string()).collect(),
         Some(v) => v,

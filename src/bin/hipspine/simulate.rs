@@ -154,21 +154,24 @@ fn to_csv(r: &StsResult) -> String {
     s
 }
 
-/// `hipspine convergence [--activity NAME] [--scenario NAME] [custom options] [--json]`.
+/// The grids of `hipspine convergence` (segments), each warm-started from the one before.
+const CONVERGENCE_GRIDS: [usize; 8] = [10, 15, 20, 25, 30, 40, 50, 60];
+
+/// `hipspine convergence [--activity NAME] [--scenario NAME] [--grids LIST] [custom options] [--json]`.
 pub fn run_convergence(raw: &[String]) -> Result<(), String> {
     if raw.iter().any(|a| a == "--table10") {
         return crate::mesh_study::run(raw);
     }
     let args = Args::parse(raw, &["json"])?;
     if args.string("grid").is_some() {
-        return Err("`--grid` is not an option of convergence: it solves on 10, 15, 20, 25, 30, 40, 50 and 60 segments".into());
+        return Err("`--grid` is not an option of convergence: it solves on 10, 15, 20, 25, 30, 40, 50 and 60 segments, or on `--grids LIST`".into());
     }
+    let grids = crate::mesh_study::grids_from_args(&args, &CONVERGENCE_GRIDS)?;
     let activity = activity_from_args(&args)?;
     let task = task_from_args(&args, &InputSchema::current())?;
     let (scenario, settings, _fit) = fitted_from_args(&args, &InputSchema::current())?;
     let json = args.flag("json");
     args.finish()?;
-    let grids = [10, 15, 20, 25, 30, 40, 50, 60];
     let t = Instant::now();
     let mut solver = ActivitySolver::new(activity, &task).map_err(|e| e.to_string())?;
     let rows = solver.mesh_convergence(&scenario, &settings, &grids).map_err(|e| e.to_string())?;
