@@ -8,7 +8,7 @@
 //! scripts/compare-ipopt.sh; see docs/solver.md, "Against Ipopt".
 //!
 //! `ipopt-compare [--scenarios normal,stiff,…] [--grids 25,50,100]
-//! [--methods trapezoid,hermite-simpson] [--nlp sts,defaults] [--repeats 5] [--tolerance T]
+//! [--methods trapezoid,hermite-simpson,converged] [--nlp sts,defaults] [--repeats 5] [--tolerance T]
 //! [--mu monotone,adaptive,adaptive-probing] [--ipopt-num|--ipopt-int|--ipopt-str KEY=VALUE]…
 //! [--log DIR] [--hs] [--no-sts] [--exact-refinement]`
 
@@ -465,8 +465,8 @@ fn main() {
         .collect();
     let methods = list(&args, "--methods").unwrap_or_else(|| vec!["trapezoid".into()]);
     for m in &methods {
-        if m != "trapezoid" && m != "hermite-simpson" {
-            fail(&format!("`--methods`: `{m}`: expected trapezoid or hermite-simpson"));
+        if m != "trapezoid" && m != "hermite-simpson" && m != "converged" {
+            fail(&format!("`--methods`: `{m}`: expected trapezoid, hermite-simpson or converged (the planner's default transcription)"));
         }
     }
     let nlps = list(&args, "--nlp").unwrap_or_else(|| vec!["sts".into(), "defaults".into()]);
@@ -513,25 +513,35 @@ fn main() {
     if sts_rows {
         for method in &methods {
             let hermite = method == "hermite-simpson";
+            // `converged`: the planner's default (sts::Transcription::Converged: Hermite–Simpson,
+            // junctions, the gn-constraints Hessian, tolerance 1e-6, exact refinement), its NLP
+            // and options exactly as `SitToStand::solve` builds them for the cold run
+            let transcription = if method == "converged" { hipspine::sts::Transcription::Converged } else { hipspine::sts::Transcription::Paper };
             for name in &scenarios {
                 for &n in &grids {
                     let sc = Scenario { segments: n, ..Scenario::named(name).unwrap_or_else(|e| fail(&e.to_string())) };
-                    let settings = StsSettings { hermite_simpson: hermite, ..StsSettings::default() };
+                    let settings = StsSettings { hermite_simpson: hermite, transcription, ..StsSettings::default() };
                     let problem = build_problem(&sc, &settings).unwrap_or_else(|e| fail(&e.to_string()));
                     problem.validate().unwrap_or_else(|e| fail(&e.to_string()));
-                    let label = format!("{}{name}@{n}", if hermite { "HS:" } else { "" });
+                    let prefix = match method.as_str() {
+                        "hermite-simpson" => "HS:",
+                        "converged" => "C:",
+                        _ => "",
+                    };
+                    let label = format!("{prefix}{name}@{n}");
                     for (nlp, mu) in nlps.iter().flat_map(|n| mus.iter().map(move |m| (n, m))) {
                         // As `SitToStand::solve_direct`: the options, with the settings' tolerance
                         // and iteration limit (5e-5, 500).
                         let base = if nlp == "sts" { sts_nlp_options(&settings) } else { SolverOptions::default() };
+                        let base_exact_refinement = base.exact_refinement;
                         let mut o = SolverOptions {
-                            tolerance: tolerance.unwrap_or(settings.tolerance),
+                            tolerance: tolerance.unwrap_or(settings.nlp_tolerance()),
                             max_iterations: settings.max_iterations,
                             ..base
                         };
                         // `--exact-refinement`: ours with SolverOptions::exact_refinement (Ipopt
                         // is unchanged: it factorises without δ_c and refines to 1e-10 anyway).
-                        o.exact_refinement = exact_refinement;
+                        o.exact_refinement = exact_refinement || base_exact_refinement;
                         if mu != "monotone" {
                             o.mu_strategy = MuStrategy::Adaptive;
                             o.adaptive_mu.oracle =
