@@ -398,6 +398,13 @@ fn on_the_converged_mesh_every_activity_converges_for_the_eight_spines() {
     for name in SCENARIO_NAMES {
         assert!(peak(Activity::LowChair, name) > hip_max - 0.05, "low chair, {name}: {:.2}° of {hip_max}°", peak(Activity::LowChair, name));
     }
+    // the summary says when a peak is the model's hip limit, and only then
+    for ((a, name), sol) in &conv {
+        let text = hipspine::activity::view::describe(&sol.result);
+        let at = sol.result.result.peak_hip_flexion_deg >= hip_max - hipspine::activity::view::AT_HIP_LIMIT_DEG;
+        assert_eq!(text.contains("hip range limit"), at, "{a:?} {name}: {text}");
+    }
+    assert!(hipspine::activity::view::describe(&conv[&(Activity::LowChair, "normal".to_string())].result).contains("at the model's hip range limit (120°)"));
     for a in NEW {
         for name in ["normal", "stiff", "fusion-L3-L2", "fusion-S1-L5-L4"] {
             let paper = get(a, name).result.result.peak_hip_flexion_deg;

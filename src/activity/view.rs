@@ -37,11 +37,22 @@ pub struct ActivityView {
     pub frames: FramesView,
 }
 
+/// The model's hip flexion limit (deg): the upper end of its range (`JOINT_RANGE_DEG`).
+pub const HIP_MAX_DEG: f64 = crate::model::anthropometry::JOINT_RANGE_DEG[2].1;
+
+/// How close to [`HIP_MAX_DEG`] a peak counts as at the limit (deg): the solver's bound
+/// tolerance leaves a peak on the bound 0.00–0.04° below it (docs/activities.md).
+pub const AT_HIP_LIMIT_DEG: f64 = 0.05;
+
 /// The activity's own description of a solved motion (the CLI's summary line and the page's):
 /// a rise names its seat-off, a lowering its seat contact, a reach where the hands went.
 pub fn describe(r: &ActivityResult) -> String {
     let s = &r.result;
-    let peak = format!("peak hip flexion {:.1}°", s.peak_hip_flexion_deg);
+    let mut peak = format!("peak hip flexion {:.1}°", s.peak_hip_flexion_deg);
+    if s.peak_hip_flexion_deg >= HIP_MAX_DEG - AT_HIP_LIMIT_DEG {
+        // the motion is bounded by the model's hip range here, not by the task
+        peak += &format!(", at the model's hip range limit ({HIP_MAX_DEG:.0}°)");
+    }
     let seat = match r.seat_contact_percent {
         Some([on, _]) if r.activity == Activity::StandToSit => format!("the seat takes the weight from {on:.0} % of the motion"),
         Some(_) if matches!(r.activity, Activity::SitToStand | Activity::LowChair) => format!("seat-off at {:.0} %", s.seat_off_percent),
