@@ -46,6 +46,9 @@ try {
   await s.page.waitForFunction(() => window.hipspinePage.solves >= 1, null, { timeout: 120000 });
   const firstResultMs = Date.now() - t0;
   const loadToResult = await s.page.evaluate(() => performance.now());
+  // where the first plan went: its own parts, and what came before its request was sent
+  // (page load, the worker's start and the wasm module's instantiation)
+  const firstPlan = (await breakdownsSince(s.page, 0))[0];
 
   const moves = [];
   const movesFrom = await breakdownCount(s.page);
@@ -167,6 +170,10 @@ try {
 
   console.log('Page latency in headless Chromium (targets in brackets)');
   console.log(`  first full result after load   ${firstResultMs.toFixed(0)} ms (navigation start to plotted: ${loadToResult.toFixed(0)} ms)  [< 2000 ms]`);
+  if (firstPlan) {
+    console.log(`    before the first request reached the worker (page load, worker start, wasm instantiation): ${(loadToResult - firstPlan.round_trip_ms + firstPlan.wait_ms).toFixed(0)} ms`);
+    printBreakdown('the first plan', breakdown([firstPlan]));
+  }
   console.log(`  slider move -> redrawn plots   median ${median(moves).toFixed(0)} ms over 20 moves (min ${Math.min(...moves).toFixed(0)}, max ${Math.max(...moves).toFixed(0)})  [< 300 ms]`);
  console.log(`  (of the 20 moves, ${unconverged} ended without convergence and kept the last good result)`);
   console.log(`  minimum-AID map redraw         ${mapMs.toFixed(1)} ms  [< 50 ms]`);
