@@ -24,11 +24,7 @@ fn line(label: &str, s: &StsSolution, ms: f64) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let transcription = match args.first().map(String::as_str) {
-        None | Some("converged") => Transcription::Converged,
-        Some("paper") => Transcription::Paper,
-        Some(o) => panic!("unknown transcription {o}"),
-    };
+    let transcription = args.first().map_or(Ok(Transcription::Converged), |w| Transcription::parse("transcription", w)).unwrap_or_else(|e| panic!("{e}"));
     // a third argument: the stiffness factor of every scenario (e.g. 2.0)
     let stiffness: Option<f64> = args.get(2).map(|s| s.parse().expect("a stiffness factor"));
     let names: Vec<String> = match args.get(1) {

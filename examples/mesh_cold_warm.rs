@@ -1,7 +1,7 @@
 //! The planner's solve on each grid (issue #17, "every Table 10 spine converges on every mesh from
 //! 10 to 200 segments, cold and warm"): per spine and grid, the cold solve through the wrapper
 //! (`SitToStand::solve`, as the planner's first plan) and a warm re-solve after a stiffness step
-//! of +0.1 from it (as a slider move: capped at the session's warm-start cap, then cold), each
+//! of +0.1 from it (as a slider move: `solve_warm_capped`, the session's warm start), each
 //! with its status, iterations, time, peak hip flexion and recommended anteversion.
 //!
 //! `cargo run --profile test --example mesh_cold_warm [converged|paper] [GRIDS] [SPINES]`
@@ -9,7 +9,7 @@
 //! the eight Table 10 spines).
 
 use hipspine::implant::{optimise_cup, Implant, OptimiserSettings};
-use hipspine::planner::WARM_START_ITERATION_CAP;
+use hipspine::planner::session::solve_warm_capped;
 use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription, SCENARIO_NAMES};
 use std::time::Instant;
 
@@ -20,11 +20,7 @@ fn anteversion(sol: &StsSolution) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let transcription = match args.first().map(String::as_str) {
-        None | Some("converged") => Transcription::Converged,
-        Some("paper") => Transcription::Paper,
-        Some(o) => panic!("unknown transcription {o}"),
-    };
+    let transcription = args.first().map_or(Ok(Transcription::Converged), |w| Transcription::parse("transcription", w)).unwrap_or_else(|e| panic!("{e}"));
     let grids: Vec<usize> = match args.get(1) {
         Some(list) => list.split(',').map(|g| g.parse().expect("a number of segments")).collect(),
         None => vec![10, 15, 20, 25, 35, 50, 70, 100, 140, 200],
@@ -44,15 +40,8 @@ fn main() {
             let cold_ms = t.elapsed().as_secs_f64() * 1e3;
             let stepped = Scenario { stiffness_factor: sc.stiffness_factor + 0.1, name: "custom".into(), ..sc.clone() };
             let t = Instant::now();
-            let capped = StsSettings { max_iterations: WARM_START_ITERATION_CAP, ..settings.clone() };
-            let mut warm = sts.solve_warm(&stepped, &capped, &cold).expect("valid");
-            let mut how = "warm";
-            if !warm.result.status.is_converged() {
-                let spent = warm.result.iterations;
-                warm = sts.solve(&stepped, &settings).expect("valid");
-                warm.result.iterations += spent;
-                how = "warm→cold";
-            }
+            let (warm, warm_started) = solve_warm_capped(&mut sts, &stepped, &settings, Some(&cold)).expect("valid");
+            let how = if warm_started { "warm" } else { "warm→cold" };
             let warm_ms = t.elapsed().as_secs_f64() * 1e3;
             solves += 2;
             converged += cold.result.status.is_converged() as usize + warm.result.status.is_converged() as usize;

@@ -7,24 +7,24 @@
 //! `python3 scripts/generate_patients.py 40 14 > p40.csv`
 //! `cargo run --profile test --example reference_start p40.csv [paper|converged]`
 
-use hipspine::implant::{optimise_cup, OptimiserSettings};
-use hipspine::planner::WARM_START_ITERATION_CAP;
-use hipspine::radiograph::batch::parse_patients_csv;
+use hipspine::implant::{optimise_cup, Implant, OptimiserSettings};
+use hipspine::planner::session::solve_warm_capped;
+use hipspine::radiograph::batch::{parse_patients_csv, PatientRow};
 use hipspine::radiograph::fit_radiographs;
 use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription};
 use std::time::Instant;
 
-fn anteversion(sol: &StsSolution, implant: &hipspine::implant::Implant) -> f64 {
+fn anteversion(sol: &StsSolution, implant: &Implant) -> f64 {
     let motion = sol.result.hip_motion().expect("a solved motion");
     optimise_cup(implant, &motion, &OptimiserSettings::default()).expect("a cup").cup.anteversion_deg()
 }
 
 fn main() {
     let path = std::env::args().nth(1).expect("a patients CSV");
-    let transcription = match std::env::args().nth(2).as_deref() {
-        Some("paper") => Transcription::Paper,
-        _ => Transcription::Converged,
-    };
+    let transcription = std::env::args()
+        .nth(2)
+        .map_or(Ok(Transcription::Converged), |w| Transcription::parse("transcription", &w))
+        .unwrap_or_else(|e| panic!("{e}"));
     let text = std::fs::read_to_string(&path).expect("readable CSV");
     let rows = parse_patients_csv(&text).expect("a patients CSV");
     let base = StsSettings { transcription, ..StsSettings::default() };
@@ -35,31 +35,24 @@ fn main() {
     let (mut cold_it, mut ref_it, mut cold_ms, mut ref_ms, mut n, mut lower, mut higher, mut differ) = (0, 0, 0.0, 0.0, 0, 0, 0, 0);
     let mut fellback = 0;
     for row in rows.iter().flatten() {
-        let row = StsSettingsRow { transcription, row };
-        let Some((scenario, settings, implant)) = row.fitted() else { continue };
+        let Some((scenario, settings, implant)) = fitted(row, transcription) else { continue };
         let t = Instant::now();
         let cold = sts.solve(&scenario, &settings).expect("valid");
         let c_ms = t.elapsed().as_secs_f64() * 1e3;
         let t = Instant::now();
-        let capped = StsSettings { max_iterations: WARM_START_ITERATION_CAP, ..settings.clone() };
-        let warm = sts.solve_warm(&scenario, &capped, &reference).expect("valid");
-        let (warm, spent) = if warm.result.status.is_converged() {
-            (warm, 0)
-        } else {
-            fellback += 1;
-            let spent = warm.result.iterations;
-            (sts.solve(&scenario, &settings).expect("valid"), spent)
-        };
+        // the session's warm start: capped, then cold (its iterations count both)
+        let (warm, warm_started) = solve_warm_capped(&mut sts, &scenario, &settings, Some(&reference)).expect("valid");
+        fellback += !warm_started as usize;
         let r_ms = t.elapsed().as_secs_f64() * 1e3;
         if !cold.result.status.is_converged() || !warm.result.status.is_converged() {
-            println!("{:>5} cold {} / reference {}", row.row.id, cold.result.status, warm.result.status);
+            println!("{:>5} cold {} / reference {}", row.id, cold.result.status, warm.result.status);
             continue;
         }
         let (ac, ar) = (anteversion(&cold, &implant), anteversion(&warm, &implant));
         let (jc, jr) = (cold.result.objective, warm.result.objective);
         n += 1;
         cold_it += cold.result.iterations;
-        ref_it += warm.result.iterations + spent;
+        ref_it += warm.result.iterations;
         cold_ms += c_ms;
         ref_ms += r_ms;
         if (ac - ar).abs() > 0.1 {
@@ -72,13 +65,13 @@ fn main() {
         }
         println!(
             "{:>5} cold {:3} it {:6.0} ms J {:.6} hip {:7.2} ant {:6.2} | reference {:3} it {:6.0} ms J {:.6} hip {:7.2} ant {:6.2} | Δant {:+.3}",
-            row.row.id,
+            row.id,
             cold.result.iterations,
             c_ms,
             jc,
             cold.result.peak_hip_flexion_deg,
             ac,
-            warm.result.iterations + spent,
+            warm.result.iterations,
             r_ms,
             jr,
             warm.result.peak_hip_flexion_deg,
@@ -95,16 +88,10 @@ fn main() {
     );
 }
 
-struct StsSettingsRow<'a> {
-    transcription: Transcription,
-    row: &'a hipspine::radiograph::batch::PatientRow,
-}
-
-impl StsSettingsRow<'_> {
-    fn fitted(&self) -> Option<(Scenario, StsSettings, hipspine::implant::Implant)> {
-        let settings = StsSettings { transcription: self.transcription, ..self.row.settings.clone() };
-        let implant = self.row.implant.to_implant().ok()?;
-        let fit = fit_radiographs(&self.row.scenario, &settings, &self.row.radiographs).ok()?;
-        Some((fit.scenario, fit.settings, implant))
-    }
+/// The row's patient fitted to its radiographs on `transcription`: scenario, settings, implant.
+fn fitted(row: &PatientRow, transcription: Transcription) -> Option<(Scenario, StsSettings, Implant)> {
+    let settings = StsSettings { transcription, ..row.settings.clone() };
+    let implant = row.implant.to_implant().ok()?;
+    let fit = fit_radiographs(&row.scenario, &settings, &row.radiographs).ok()?;
+    Some((fit.scenario, fit.settings, implant))
 }

@@ -132,7 +132,7 @@ pub const WARM_START_ITERATION_CAP: usize = 60;
 /// did not converge, cold with the same solver (its iterations then count the warm attempt's
 /// too). Returns the solution and whether the warm start gave it. The session's patient and
 /// reference and the cohort batch's warm chain all solve this way.
-pub(crate) fn solve_warm_capped(sts: &mut SitToStand, scenario: &Scenario, settings: &StsSettings, anchor: Option<&StsSolution>) -> Result<(StsSolution, bool), InputError> {
+pub fn solve_warm_capped(sts: &mut SitToStand, scenario: &Scenario, settings: &StsSettings, anchor: Option<&StsSolution>) -> Result<(StsSolution, bool), InputError> {
     let mut spent = 0;
     if let Some(anchor) = anchor {
         let capped = StsSettings { max_iterations: WARM_START_ITERATION_CAP, ..settings.clone() };

@@ -49,8 +49,9 @@ fn list(args: &Args, name: &str) -> Option<Vec<String>> {
     })
 }
 
-/// `--grids LIST` (numbers of segments, 8 … 200, as given), or `default`.
+/// `--grids LIST` (numbers of segments within `SEGMENTS_RANGE`, as given), or `default`.
 pub fn grids_from_args(args: &Args, default: &[usize]) -> Result<Vec<usize>, String> {
+    let (lo, hi) = hipspine::sts::SEGMENTS_RANGE;
     match list(args, "grids") {
         None => Ok(default.to_vec()),
         Some(v) => v
@@ -58,8 +59,8 @@ pub fn grids_from_args(args: &Args, default: &[usize]) -> Result<Vec<usize>, Str
             .map(|s| {
                 s.parse::<usize>()
                     .ok()
-                    .filter(|n| (8..=200).contains(n))
-                    .ok_or_else(|| format!("`--grids`: `{s}` is not a number of segments between 8 and 200"))
+                    .filter(|n| (lo..=hi).contains(n))
+                    .ok_or_else(|| format!("`--grids`: `{s}` is not a number of segments between {lo} and {hi}"))
             })
             .collect(),
     }
