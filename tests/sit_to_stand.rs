@@ -183,6 +183,27 @@ fn a_stalled_cold_solve_recovers_by_grid_continuation() {
 }
 
 #[test]
+fn a_capped_cold_attempt_that_no_neighbour_grid_rescues_is_resumed() {
+    // fusion-S1-L5-L4 on 140 segments of the paper's trapezoid: the first attempt and both
+    // neighbouring grids (168, 112) end at their 100-iteration caps; the first attempt resumed
+    // from its last iterate converges (measured: in 10 iterations). Before the resume the solve
+    // failed after its 300 iterations (docs/sit-to-stand.md, "The paper's trapezoid").
+    let paper = StsSettings { transcription: Transcription::Paper, ..StsSettings::default() };
+    let sc = Scenario { segments: 140, ..Scenario::named("fusion-S1-L5-L4").unwrap() };
+    let sol = SitToStand::new().solve(&sc, &paper).unwrap();
+    let a = &sol.attempts;
+    eprintln!("attempts: {:?}", a);
+    assert_eq!(sol.result.status, "converged");
+    assert_eq!(sol.ocp.segments, 140);
+    assert_eq!((a[0].kind, a[0].status.as_str(), a[0].iterations), ("cold", "iteration-limit", COLD_ATTEMPT_ITERATIONS));
+    let resume = a.iter().position(|x| x.kind == "resume").expect("a resume attempt");
+    assert!(a[1..resume].iter().all(|x| x.kind != "continuation" || x.status != "converged"), "no earlier step converged");
+    assert_eq!((a[resume].segments, a[resume].status.as_str()), (140, "converged"));
+    assert_eq!(sol.result.iterations, a.iter().map(|x| x.iterations).sum::<usize>());
+    assert!(sol.result.iterations <= paper.max_iterations);
+}
+
+#[test]
 fn optimal_torques_reproduce_the_trajectory_under_forward_dynamics() {
     // RK4 (20 steps per segment) of M q̈ = u + passive + Qseat − C − G from every node.
     let (eq, eqd) = forward_simulation_error(normal(), 20);

@@ -643,7 +643,8 @@ pub struct StsSolution {
 /// One NLP run of a solve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveAttempt {
-    /// "cold", "neighbour grid", "continuation", "polish" or "warm".
+    /// "cold", "adaptive-mu restart", "neighbour grid", "continuation", "resume", "polish" or
+    /// "warm".
     pub kind: &'static str,
     pub segments: usize,
     pub tolerance: f64,
@@ -702,7 +703,9 @@ impl SitToStand {
     /// neighbouring grid (6/5, then 4/5 of the segments) and the requested grid is warm-started
     /// from the first of those that converges (grid continuation), within what is left of
     /// `settings.max_iterations`. A first attempt whose line search stalls ([`STALL_STEP`]) is
-    /// abandoned early. The result counts the iterations of every attempt; a solve that still fails
+    /// abandoned early. If no neighbour leads to an answer, the first attempt is resumed from its
+    /// last iterate with the iterations left (without the stall detector when it had stalled).
+    /// The result counts the iterations of every attempt; a solve that still fails
     /// says so in its status ("stalled" when the first attempt stalled and no neighbour converged).
     ///
     /// The cold phase runs at the looser, robust `settings.cold_tolerance`; its solution is then
@@ -792,6 +795,23 @@ impl SitToStand {
                         return Ok(finish_with(scenario, settings, problem, ocp, attempts));
                     }
                 }
+            }
+        }
+        // No neighbouring grid led to an answer: resume the first attempt from its last iterate
+        // (primal–dual) with the budget left; after a stall, without the stall detector. On the
+        // paper's trapezoid the caps, not the solver, ended the fine grids: one uncapped run at
+        // 140 segments converges in 147 iterations (docs/sit-to-stand.md, "The paper's
+        // trapezoid, cold and warm"). Tried last, so every solve the earlier steps converge is
+        // unchanged.
+        if matches!(first.status, SolverStatus::MaxIterations | SolverStatus::UserStop) && spent < budget {
+            let mut resume = problem.clone();
+            resume.options.nlp.max_iterations = budget - spent;
+            let mut ocp = self.run_with(&resume, Some(&first), first.status == SolverStatus::MaxIterations)?;
+            attempts.push(SolveAttempt::of("resume", &resume, &ocp));
+            spent += ocp.iterations;
+            if ocp.status == SolverStatus::Solved {
+                ocp.iterations = spent;
+                return Ok(finish_with(scenario, settings, problem, ocp, attempts));
             }
         }
         // the first attempt's status as recorded ("stalled" when the stall detector stopped it)
