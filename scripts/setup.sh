@@ -49,8 +49,12 @@ if (( want_browser )); then
 fi
 # The build and the tests need about 3 GB under target/ (native test profile about 1 GB, wasm about
 # 0.7 GB, the CLI tools in ~/.cargo); a disk that filled up once ended a CI run in the compiler.
-free_kb=$(df -Pk . | awk 'NR==2 {print $4}')
-if [[ -n "$free_kb" ]] && (( free_kb < 4 * 1024 * 1024 )); then
-  say "warning: only $((free_kb / 1024)) MB free on this disk; the build and tests need about 3 GB"
+free_kb=$(df -Pk . 2>/dev/null | awk 'NR==2 {print $4}' || true)
+if [[ "$free_kb" =~ ^[0-9]+$ ]]; then
+  if (( free_kb < 4 * 1024 * 1024 )); then
+    say "warning: only $((free_kb / 1024)) MB free on this disk; the build and tests need about 3 GB"
+  fi
+  say "ready ($((free_kb / 1024 / 1024)) GB free)"
+else
+  say "ready"
 fi
-say "ready ($((free_kb / 1024 / 1024)) GB free)"
