@@ -209,6 +209,41 @@ fn in_the_seated_reach_a_fused_spine_flexes_the_hip_more_and_a_stiff_one_as_much
     }
 }
 
+/// The sensitivity of docs/activities.md, "A stiff spine with smaller ranges": with the lumbar
+/// ranges shrunk with the stiffness factor (`StsSettings::stiffness_scaled_ranges`), the stiff
+/// spine flexes the hip more than the normal one in the seated reach and the pick-up, where with
+/// the in-vivo ranges (the test above) it flexes it as much; every lumbar level stays inside its
+/// shrunk range; the normal spine (factor 1) is solved as without the setting, to the bit.
+#[test]
+fn with_ranges_that_shrink_with_the_stiffness_a_stiff_spine_flexes_the_hip_more_in_the_reaches() {
+    use hipspine::spine::{range_under_reference_moment, LumbarLevel};
+    let scaled = StsSettings { stiffness_scaled_ranges: true, ..StsSettings::default() };
+    let task = TaskSettings::default();
+    let range = hipspine::model::anthropometry::JOINT_RANGE_DEG;
+    let names = hipspine::model::JOINT_NAMES;
+    for a in [Activity::SeatedReach, Activity::PickUp] {
+        let normal = &get(a, "normal").result.result;
+        let again = ActivitySolver::new(a, &task).unwrap().solve(&Scenario::named("normal").unwrap(), &scaled).unwrap();
+        assert_eq!(again.result.result.objective.to_bits(), normal.objective.to_bits(), "{a:?}: the normal spine's ranges are unchanged");
+        let in_vivo = get(a, "stiff").result.result.peak_hip_flexion_deg;
+        let stiff_scenario = Scenario::named("stiff").unwrap();
+        let s = ActivitySolver::new(a, &task).unwrap().solve(&stiff_scenario, &scaled).unwrap();
+        let r = &s.result.result;
+        assert!(r.status.is_converged(), "{a:?}: {}", r.status);
+        let (peak, before) = (r.peak_hip_flexion_deg, normal.peak_hip_flexion_deg);
+        assert!(peak > before + 0.5 && peak > in_vivo + 0.5, "{a:?}: stiff {peak:.2}° with shrunk ranges, {in_vivo:.2}° with in-vivo ones, normal {before:.2}°");
+        for (k, level) in LumbarLevel::ALL.iter().enumerate() {
+            let j = hipspine::model::FIRST_LUMBAR_JOINT + k;
+            let lo = range_under_reference_moment(*level, range[j].0.to_radians(), stiff_scenario.stiffness_factor).to_degrees();
+            let hi = range_under_reference_moment(*level, range[j].1.to_radians(), stiff_scenario.stiffness_factor).to_degrees();
+            assert!(hi < range[j].1 - 0.5, "{level:?}: {hi:.2}° shrunk from {:.2}°", range[j].1);
+            for &q in &r.joint_angles_deg[names[j]] {
+                assert!(q >= lo - 1e-6 && q <= hi + 1e-6, "{a:?} {level:?}: {q:.3}° outside {lo:.2}…{hi:.2}°");
+            }
+        }
+    }
+}
+
 /// The reaching activities' cold solve tries every start and keeps the cheapest converged one:
 /// its objective is no more than any single start's (each solved again on its own), it
 /// converged, and it lists each start's outcome. Fusion S1-L5-L4's seated reach is a case where

@@ -301,6 +301,31 @@ fn table7_validation_inside_every_experimental_range() {
     }
 }
 
+/// The sensitivity setting's ranges (`range_under_reference_moment`, docs/activities.md, "A stiff
+/// spine with smaller ranges"): at factor 1 (and below) the in-vivo range itself; above 1 each end
+/// is where the stiffer level carries the moment the factor-1 level carries at that end of its
+/// range, so it lies inside the range and shrinks further as the factor grows.
+#[test]
+fn ranges_read_under_a_reference_moment_shrink_with_the_stiffness() {
+    let ranges = hipspine::model::anthropometry::JOINT_RANGE_DEG;
+    for (i, level) in LumbarLevel::ALL.iter().enumerate() {
+        let (lo, hi) = ranges[hipspine::model::FIRST_LUMBAR_JOINT + i];
+        for bound in [lo.to_radians(), hi.to_radians()] {
+            assert_eq!(range_under_reference_moment(*level, bound, 1.0), bound, "{level:?}");
+            assert_eq!(range_under_reference_moment(*level, bound, 0.7), bound, "{level:?}: not widened below 1");
+            let reference: f64 = joint_passive_torque(*level, bound, 0.0, 1.0);
+            let mut previous = bound;
+            for k in [1.2, 1.5, 2.0, 3.0] {
+                let end = range_under_reference_moment(*level, bound, k);
+                let torque: f64 = joint_passive_torque(*level, end, 0.0, k);
+                assert!((torque - reference).abs() <= 1e-9 * reference.abs(), "{level:?} k = {k}: {torque} N·m at the end, {reference} N·m wanted");
+                assert!(end * bound > 0.0 && end.abs() < previous.abs(), "{level:?} k = {k}: end {end} rad against {previous} rad before");
+                previous = end;
+            }
+        }
+    }
+}
+
 #[test]
 fn stiffer_spine_rotates_less() {
     let mut prev: Option<fsu::Table7> = None;

@@ -206,6 +206,25 @@ pub fn joint_passive_torque<S: Scalar>(level: LumbarLevel, angle_rad: S, rate_ra
     passive_torques(level, angle_rad, rate_rad_s, stiffness_factor).total()
 }
 
+/// The end of `level`'s range at stiffness factor `k` when a range is read as the rotation under
+/// a fixed moment: the angle (rad, from the neutral posture; the side of `bound_rad`) at which the
+/// factor-`k` unit carries the elastic moment that the factor-1 unit carries at `bound_rad`. In
+/// vitro ranges of motion are measured that way, under a set moment (e.g. Panjabi's pure-moment
+/// protocol); the model's ranges (`JOINT_RANGE_DEG`, White & Panjabi 1990) are in vivo and do not
+/// depend on the factor. Used only by [`crate::sts::StsSettings::stiffness_scaled_ranges`], a
+/// sensitivity setting (docs/activities.md). For `k` ≤ 1 it returns `bound_rad` (the ranges are
+/// not widened).
+pub fn range_under_reference_moment(level: LumbarLevel, bound_rad: f64, k: f64) -> f64 {
+    if k <= 1.0 || bound_rad == 0.0 {
+        return bound_rad;
+    }
+    let reference: f64 = joint_passive_torque(level, bound_rad, 0.0, 1.0);
+    // the elastic torque falls monotonically with the angle (a stable joint) and is k times the
+    // factor-1 torque, so for k > 1 it reaches `reference` between the neutral posture and the bound
+    let (lo, hi) = if bound_rad < 0.0 { (bound_rad, 0.0) } else { (0.0, bound_rad) };
+    bisect(lo, hi, |x| joint_passive_torque::<f64>(level, x, 0.0, k) - reference)
+}
+
 /// Computes the neutral posture of `level` (rad from the geometric zero) by bisection of the
 /// elastic torque on [−0.5, 0.5] rad; the source of [`NEUTRAL_ANGLE_RAD`].
 pub fn compute_neutral_angle(level: LumbarLevel) -> f64 {

@@ -298,6 +298,15 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
         state.lower[2 * N + i] = -ACCELERATION_BOUND;
         state.upper[2 * N + i] = ACCELERATION_BOUND;
     }
+    if settings.stiffness_scaled_ranges && scenario.stiffness_factor > 1.0 {
+        for (k, level) in LumbarLevel::ALL.iter().enumerate() {
+            let j = FIRST_LUMBAR_JOINT + k;
+            if !fused_joints.contains(&j) {
+                state.lower[j] = crate::spine::range_under_reference_moment(*level, range[j].0, scenario.stiffness_factor);
+                state.upper[j] = crate::spine::range_under_reference_moment(*level, range[j].1, scenario.stiffness_factor);
+            }
+        }
+    }
     for (k, &j) in fused_joints.iter().enumerate() {
         state.lower[3 * N + k] = range[j].0 + half;
         state.upper[3 * N + k] = range[j].1 - half;

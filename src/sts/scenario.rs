@@ -176,6 +176,13 @@ pub struct StsSettings {
     /// settings written before it serialise as before.
     #[serde(default, skip_serializing_if = "Transcription::is_paper")]
     pub transcription: Transcription,
+    /// A sensitivity setting, off by default: the lumbar levels' ranges of motion shrink with a
+    /// stiffness factor above 1, each to the rotation under the moment that brings the factor-1
+    /// level to its range ([`crate::spine::range_under_reference_moment`]). Off, the ranges are
+    /// the in-vivo ones for every factor, as in the paper's model (docs/activities.md, "A stiff
+    /// spine with smaller ranges"). Left out of the JSON when off.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub stiffness_scaled_ranges: bool,
 }
 
 /// The transcription of the sit-to-stand into an NLP: collocation method, grid split,
@@ -309,6 +316,7 @@ impl Default for StsSettings {
             cold_tolerance: 1e-4,
             max_iterations: 500,
             transcription: Transcription::Paper,
+            stiffness_scaled_ranges: false,
         }
     }
 }
