@@ -552,6 +552,9 @@ function togglePlay() {
 }
 
 async function main() {
+  // The solver's worker loads its own copy of the module: started first, that load runs beside
+  // this thread's (the first plan request waits in the worker's queue until it is ready).
+  startWorker();
   try {
     await wasm_bindgen({ module_or_path: window.HIPSPINE_WASM || 'pkg/hipspine_bg.wasm' });
   } catch (e) {
@@ -592,7 +595,6 @@ async function main() {
     writeFragment();
     try { await navigator.clipboard.writeText(location.href); setStatus('Link copied: it carries the inputs in the fragment only.'); } catch { setStatus('Copy the address bar: it carries the inputs.'); }
   });
-  startWorker();
   markPreset();
   drawSpineUnit();
   page.ready = true; // the page is usable; page.solves counts the plans drawn
