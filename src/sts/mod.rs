@@ -774,11 +774,7 @@ impl SitToStand {
             let mut rescue = problem.clone();
             rescue.options.nlp.mu_strategy = MuStrategy::Adaptive;
             rescue.options.nlp.max_iterations = budget - spent;
-            let mut ocp = self.run(&rescue, Some(&first))?;
-            attempts.push(SolveAttempt::of("adaptive-mu restart", &rescue, &ocp));
-            spent += ocp.iterations;
-            if ocp.status == SolverStatus::Solved {
-                ocp.iterations = spent;
+            if let Some(ocp) = self.attempt("adaptive-mu restart", &rescue, Some(&first), false, &mut attempts, &mut spent)? {
                 return Ok(finish_with(scenario, settings, problem, ocp, attempts));
             }
         }
@@ -796,11 +792,7 @@ impl SitToStand {
                 spent += near_ocp.iterations;
                 if near_ocp.status == SolverStatus::Solved && spent < budget {
                     problem.options.nlp.max_iterations = (budget - spent).min(cap);
-                    let mut ocp = self.run(&problem, Some(&near_ocp))?;
-                    attempts.push(SolveAttempt::of("continuation", &problem, &ocp));
-                    spent += ocp.iterations;
-                    if ocp.status == SolverStatus::Solved {
-                        ocp.iterations = spent;
+                    if let Some(ocp) = self.attempt("continuation", &problem, Some(&near_ocp), false, &mut attempts, &mut spent)? {
                         return Ok(finish_with(scenario, settings, problem, ocp, attempts));
                     }
                 }
@@ -815,11 +807,8 @@ impl SitToStand {
         if matches!(first.status, SolverStatus::MaxIterations | SolverStatus::UserStop) && spent < budget {
             let mut resume = problem.clone();
             resume.options.nlp.max_iterations = budget - spent;
-            let mut ocp = self.run_with(&resume, Some(&first), first.status == SolverStatus::MaxIterations)?;
-            attempts.push(SolveAttempt::of("resume", &resume, &ocp));
-            spent += ocp.iterations;
-            if ocp.status == SolverStatus::Solved {
-                ocp.iterations = spent;
+            let watch_stalls = first.status == SolverStatus::MaxIterations;
+            if let Some(ocp) = self.attempt("resume", &resume, Some(&first), watch_stalls, &mut attempts, &mut spent)? {
                 return Ok(finish_with(scenario, settings, problem, ocp, attempts));
             }
         }
@@ -859,6 +848,28 @@ impl SitToStand {
 
     fn run(&mut self, problem: &OcpProblem<StsFunctions>, warm: Option<&OcpSolution>) -> Result<OcpSolution, InputError> {
         self.run_with(problem, warm, false)
+    }
+
+    /// One fallback run of a cold solve ([`Self::run_with`]): recorded in `attempts` as `kind`,
+    /// its iterations added to `spent`; if it converged, its solution, counting every iteration
+    /// the solve has spent so far.
+    fn attempt(
+        &mut self,
+        kind: &'static str,
+        problem: &OcpProblem<StsFunctions>,
+        warm: Option<&OcpSolution>,
+        watch_stalls: bool,
+        attempts: &mut Vec<SolveAttempt>,
+        spent: &mut usize,
+    ) -> Result<Option<OcpSolution>, InputError> {
+        let mut ocp = self.run_with(problem, warm, watch_stalls)?;
+        attempts.push(SolveAttempt::of(kind, problem, &ocp));
+        *spent += ocp.iterations;
+        if ocp.status != SolverStatus::Solved {
+            return Ok(None);
+        }
+        ocp.iterations = *spent;
+        Ok(Some(ocp))
     }
 
     /// One NLP run with the progress callback: cold, or warm from `warm` on the same grid
