@@ -13,9 +13,8 @@
 
 use hipspine::activity::{Activity, ActivitySolver, TaskSettings};
 use hipspine::implant::{optimise_cup, Implant, OptimiserSettings};
-use hipspine::model::anthropometry::JOINT_RANGE_DEG;
-use hipspine::model::FIRST_LUMBAR_JOINT;
-use hipspine::spine::{range_under_reference_moment, LumbarLevel};
+use hipspine::model::lumbar_ranges_under_reference_moment;
+use hipspine::spine::LumbarLevel;
 use hipspine::sts::{Scenario, StsSettings, Transcription};
 
 fn main() {
@@ -30,10 +29,8 @@ fn main() {
     for k in [1.0, 1.5, 3.0] {
         let mut line = format!("ranges at factor {k}: ");
         let (mut flex, mut ext) = (0.0, 0.0);
-        for (i, level) in LumbarLevel::ALL.iter().enumerate() {
-            let (lo, hi) = JOINT_RANGE_DEG[FIRST_LUMBAR_JOINT + i];
-            let a = range_under_reference_moment(*level, lo.to_radians(), k).to_degrees();
-            let b = range_under_reference_moment(*level, hi.to_radians(), k).to_degrees();
+        for (level, (lo, hi)) in LumbarLevel::ALL.iter().zip(lumbar_ranges_under_reference_moment(k)) {
+            let (a, b) = (lo.to_degrees(), hi.to_degrees());
             flex += b;
             ext += a;
             line += &format!("{level:?} {a:.2}…{b:.2}°; ");

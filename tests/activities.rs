@@ -216,7 +216,7 @@ fn in_the_seated_reach_a_fused_spine_flexes_the_hip_more_and_a_stiff_one_as_much
 /// shrunk range; the normal spine (factor 1) is solved as without the setting, to the bit.
 #[test]
 fn with_ranges_that_shrink_with_the_stiffness_a_stiff_spine_flexes_the_hip_more_in_the_reaches() {
-    use hipspine::spine::{range_under_reference_moment, LumbarLevel};
+    use hipspine::spine::LumbarLevel;
     let scaled = StsSettings { stiffness_scaled_ranges: true, ..StsSettings::default() };
     let task = TaskSettings::default();
     let range = hipspine::model::anthropometry::JOINT_RANGE_DEG;
@@ -232,10 +232,10 @@ fn with_ranges_that_shrink_with_the_stiffness_a_stiff_spine_flexes_the_hip_more_
         assert!(r.status.is_converged(), "{a:?}: {}", r.status);
         let (peak, before) = (r.peak_hip_flexion_deg, normal.peak_hip_flexion_deg);
         assert!(peak > before + 0.5 && peak > in_vivo + 0.5, "{a:?}: stiff {peak:.2}° with shrunk ranges, {in_vivo:.2}° with in-vivo ones, normal {before:.2}°");
+        let shrunk = hipspine::model::lumbar_ranges_under_reference_moment(stiff_scenario.stiffness_factor);
         for (k, level) in LumbarLevel::ALL.iter().enumerate() {
             let j = hipspine::model::FIRST_LUMBAR_JOINT + k;
-            let lo = range_under_reference_moment(*level, range[j].0.to_radians(), stiff_scenario.stiffness_factor).to_degrees();
-            let hi = range_under_reference_moment(*level, range[j].1.to_radians(), stiff_scenario.stiffness_factor).to_degrees();
+            let (lo, hi) = (shrunk[k].0.to_degrees(), shrunk[k].1.to_degrees());
             assert!(hi < range[j].1 - 0.5, "{level:?}: {hi:.2}° shrunk from {:.2}°", range[j].1);
             for &q in &r.joint_angles_deg[names[j]] {
                 assert!(q >= lo - 1e-6 && q <= hi + 1e-6, "{a:?} {level:?}: {q:.3}° outside {lo:.2}…{hi:.2}°");

@@ -59,6 +59,22 @@ pub const JOINT_POSITIVE: [&str; N_JOINTS] = [
 /// Index of the first lumbar joint (S1–L5); the six lumbar joints are `3..9`.
 pub const FIRST_LUMBAR_JOINT: usize = 3;
 
+/// The six lumbar levels' ranges of motion (rad, (lower, upper), in [`LumbarLevel::ALL`] order)
+/// at stiffness factor `k` when a range is read under a reference moment: each end of the
+/// in-vivo range of [`anthropometry::JOINT_RANGE_DEG`] moved by
+/// [`crate::spine::range_under_reference_moment`] (unchanged for `k` ≤ 1). The ranges of
+/// [`crate::sts::StsSettings::stiffness_scaled_ranges`].
+pub fn lumbar_ranges_under_reference_moment(k: f64) -> [(f64, f64); 6] {
+    std::array::from_fn(|i| {
+        let (lo, hi) = a::JOINT_RANGE_DEG[FIRST_LUMBAR_JOINT + i];
+        let level = LumbarLevel::ALL[i];
+        (
+            crate::spine::range_under_reference_moment(level, lo.to_radians(), k),
+            crate::spine::range_under_reference_moment(level, hi.to_radians(), k),
+        )
+    })
+}
+
 /// A patient: height and body mass.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Patient {

@@ -299,11 +299,12 @@ pub fn build_problem(scenario: &Scenario, settings: &StsSettings) -> Result<OcpP
         state.upper[2 * N + i] = ACCELERATION_BOUND;
     }
     if settings.stiffness_scaled_ranges && scenario.stiffness_factor > 1.0 {
-        for (k, level) in LumbarLevel::ALL.iter().enumerate() {
+        let scaled = crate::model::lumbar_ranges_under_reference_moment(scenario.stiffness_factor);
+        for (k, &(lo, hi)) in scaled.iter().enumerate() {
             let j = FIRST_LUMBAR_JOINT + k;
             if !fused_joints.contains(&j) {
-                state.lower[j] = crate::spine::range_under_reference_moment(*level, range[j].0, scenario.stiffness_factor);
-                state.upper[j] = crate::spine::range_under_reference_moment(*level, range[j].1, scenario.stiffness_factor);
+                state.lower[j] = lo;
+                state.upper[j] = hi;
             }
         }
     }
