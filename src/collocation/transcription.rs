@@ -108,6 +108,64 @@ struct Sparsity {
     /// [`HessianMode::GaussNewtonConstraints`]: the [`CurvaturePlan`] of every set of active
     /// rows met so far (it depends on the set only).
     plans: RefCell<std::collections::HashMap<Vec<usize>, CurvaturePlan>>,
+    /// How [`Transcription::point_jac`] seeds the dual numbers (empty until probed: then one
+    /// column per lane).
+    colouring: Colouring,
+}
+
+/// Column groups of the point Jacobian (Curtis, Powell & Reid, *On the estimation of sparse
+/// Jacobian matrices*, IMA J Appl Math 13:117, 1974): the columns of one group touch no common
+/// row of `f`, `r`, `c` or ℓ, so one dual-number lane seeded with all of them carries each
+/// one's derivatives in its own rows, and every entry comes out bit for bit as with a lane of
+/// its own (the other columns of the lane contribute nothing to those rows). The sit-to-stand's
+/// 41–44 columns need 31 lanes (its q, q̇, q̈ and seat force all meet in the torque rows; the
+/// jerks and the fused levels' states join them), four dual passes of [`CHUNK`] instead of six.
+#[derive(Clone, Debug, Default)]
+struct Colouring {
+    /// Passes of at most [`CHUNK`] lanes; every lane the columns it seeds.
+    passes: Vec<Vec<Vec<usize>>>,
+    /// Per column: the dynamics, residual and constraint rows it enters, and whether ℓ does.
+    rows_f: Vec<Vec<usize>>,
+    rows_r: Vec<Vec<usize>>,
+    rows_c: Vec<Vec<usize>>,
+    in_l: Vec<bool>,
+}
+
+impl Colouring {
+    /// Greedy colouring in column order: each column joins the first group none of whose rows
+    /// it enters (`rows_f[k]`, `rows_r[k]`, `rows_c[k]`: column `k`'s dynamics, residual and
+    /// constraint rows, of `n_rows` = [nx, nr, nc]; `in_l[k]`: whether ℓ depends on it).
+    fn greedy(rows_f: Vec<Vec<usize>>, rows_r: Vec<Vec<usize>>, rows_c: Vec<Vec<usize>>, in_l: Vec<bool>, n_rows: [usize; 3]) -> Colouring {
+        let nz = rows_f.len();
+        let [nf, nr, nc] = n_rows;
+        let key = |k: usize| -> Vec<usize> {
+            let mut v: Vec<usize> = rows_f[k].clone();
+            v.extend(rows_r[k].iter().map(|i| nf + i));
+            v.extend(rows_c[k].iter().map(|i| nf + nr + i));
+            if in_l[k] {
+                v.push(nf + nr + nc);
+            }
+            v
+        };
+        let mut groups: Vec<(Vec<bool>, Vec<usize>)> = Vec::new();
+        for k in 0..nz {
+            let rows = key(k);
+            match groups.iter_mut().find(|(taken, _)| rows.iter().all(|&i| !taken[i])) {
+                Some((taken, cols)) => {
+                    rows.iter().for_each(|&i| taken[i] = true);
+                    cols.push(k);
+                }
+                None => {
+                    let mut taken = vec![false; nf + nr + nc + 1];
+                    rows.iter().for_each(|&i| taken[i] = true);
+                    groups.push((taken, vec![k]));
+                }
+            }
+        }
+        let lanes: Vec<Vec<usize>> = groups.into_iter().map(|(_, cols)| cols).collect();
+        let passes = lanes.chunks(CHUNK).map(|c| c.to_vec()).collect();
+        Colouring { passes, rows_f, rows_r, rows_c, in_l }
+    }
 }
 
 /// How [`Transcription::add_row_curvature`] computes the curvature of one set of active rows:
@@ -280,8 +338,10 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         let gl: Vec<usize> = (0..nz).filter(|&k| l_sup[k]).collect();
         let gb: Vec<usize> = (0..n2).filter(|&k| gb_sup[k]).collect();
         let nonlinear: Vec<usize> = (0..nz).filter(|&k| nonlinear[k]).collect();
+        let rows_of = |m: &[Vec<bool>]| -> Vec<Vec<usize>> { (0..nz).map(|k| (0..m.len()).filter(|&i| m[i][k]).collect()).collect() };
+        let colouring = Colouring::greedy(rows_of(&f_sup), rows_of(&r_sup), rows_of(&c_sup), l_sup.clone(), [nx, nr, nc]);
         let curved_rows = if matches!(self.hessian, HessianMode::GaussNewtonConstraints | HessianMode::ExactTape) {
-            self.probe_curved_rows(&nonlinear, &mut rand)
+            self.probe_curved_rows(&nonlinear, &colouring, &mut rand)
         } else {
             Vec::new()
         };
@@ -310,7 +370,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             b_all.extend(jb.iter().cloned());
         }
         let hess_b = pairs_of(&b_all);
-        Sparsity { jf, jc, hess, jb, hess_b, nonlinear, curved_rows, plans: RefCell::default() }
+        Sparsity { jf, jc, hess, jb, hess_b, nonlinear, curved_rows, plans: RefCell::default(), colouring }
     }
 
     /// The curved pairs of every dynamics and path-constraint row: at two pseudo-random points
@@ -318,7 +378,7 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
     /// Jacobian entry `(row, k)` that changes marks the pair `(k, j)` of that row. (An entry
     /// that depends on `j` but takes the same value after the step at both probes has
     /// probability zero for analytic functions, as in [`Self::probe_sparsity`].)
-    fn probe_curved_rows(&self, nonlinear: &[usize], rand: &mut impl FnMut() -> f64) -> Vec<Vec<(usize, usize)>> {
+    fn probe_curved_rows(&self, nonlinear: &[usize], colouring: &Colouring, rand: &mut impl FnMut() -> f64) -> Vec<Vec<(usize, usize)>> {
         let (nx, nz, nc) = (self.nx, self.nz, self.nc);
         let (t0, tf) = (self.guess.time[0], self.guess.time[self.guess.time.len() - 1]);
         let exact = self.hessian == HessianMode::ExactTape;
@@ -332,11 +392,11 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
             for val in v.iter_mut() {
                 *val += (1.0 + val.abs()) * 0.3 * rand();
             }
-            self.point_jac(t, &v, &mut base);
+            self.point_jac_by(colouring, t, &v, &mut base);
             for &j in nonlinear {
                 let v0 = v[j];
                 v[j] = v0 + (1.0 + v0.abs()) * (0.1 + 0.05 * rand());
-                self.point_jac(t, &v, &mut moved);
+                self.point_jac_by(colouring, t, &v, &mut moved);
                 v[j] = v0;
                 for k in 0..nz {
                     let pair = (k.max(j), k.min(j));
@@ -562,8 +622,75 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         self.f.path_cost(t, x, u)
     }
 
-    /// Values and derivatives at one point by chunked dual numbers.
+    /// Values and derivatives at one point by dual numbers, seeded by the probed
+    /// [`Colouring`] (one column per lane before the probe).
     fn point_jac(&self, t: f64, v: &[f64], out: &mut PointJac) {
+        self.point_jac_by(&self.sp.colouring, t, v, out);
+    }
+
+    /// [`Self::point_jac`] with the column groups of `col`: every entry outside a column's
+    /// probed rows is zero.
+    fn point_jac_by(&self, col: &Colouring, t: f64, v: &[f64], out: &mut PointJac) {
+        if col.passes.is_empty() {
+            return self.point_jac_per_column(t, v, out);
+        }
+        let (nx, nz, nr, nc) = (self.nx, self.nz, self.nr, self.nc);
+        out.f.resize(nx, 0.0);
+        out.r.resize(nr, 0.0);
+        out.c.resize(nc, 0.0);
+        for m in [&mut out.jf, &mut out.jr, &mut out.jc, &mut out.gl] {
+            m.clear();
+        }
+        out.jf.resize(nx * nz, 0.0);
+        out.jr.resize(nr * nz, 0.0);
+        out.jc.resize(nc * nz, 0.0);
+        out.gl.resize(nz, 0.0);
+        let mut vars = vec![D::cst(0.0); nz];
+        let mut fd = vec![D::cst(0.0); nx];
+        let mut rd = vec![D::cst(0.0); nr];
+        let mut cd = vec![D::cst(0.0); nc];
+        for pass in &col.passes {
+            for k in 0..nz {
+                vars[k] = D::cst(v[k]);
+            }
+            for (lane, cols) in pass.iter().enumerate() {
+                for &k in cols {
+                    vars[k] = D::var(v[k], lane);
+                }
+            }
+            let l = self.eval_point(t, &vars, &mut fd, &mut rd, &mut cd);
+            out.l = l.re;
+            for i in 0..nx {
+                out.f[i] = fd[i].re;
+            }
+            for i in 0..nr {
+                out.r[i] = rd[i].re;
+            }
+            for i in 0..nc {
+                out.c[i] = cd[i].re;
+            }
+            for (lane, cols) in pass.iter().enumerate() {
+                for &k in cols {
+                    for &i in &col.rows_f[k] {
+                        out.jf[i * nz + k] = fd[i].eps[lane];
+                    }
+                    for &i in &col.rows_r[k] {
+                        out.jr[i * nz + k] = rd[i].eps[lane];
+                    }
+                    for &i in &col.rows_c[k] {
+                        out.jc[i * nz + k] = cd[i].eps[lane];
+                    }
+                    if col.in_l[k] {
+                        out.gl[k] = l.eps[lane];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Values and derivatives at one point, every column in a dual lane of its own (the
+    /// probe's, before the rows of each column are known).
+    fn point_jac_per_column(&self, t: f64, v: &[f64], out: &mut PointJac) {
         let (nx, nz, nr, nc) = (self.nx, self.nz, self.nr, self.nc);
         out.f.resize(nx, 0.0);
         out.jf.resize(nx * nz, 0.0);
@@ -1219,6 +1346,46 @@ impl<F: OcpFunctions> Transcription<'_, F> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The coloured point Jacobian is the one-column-per-lane Jacobian bit for bit (zeros
+    /// outside the probed rows), for the sit-to-stand with and without fused levels and every
+    /// other activity, at points before and after seat-off and off the guess; and the colouring
+    /// needs fewer dual passes than one lane per column.
+    #[test]
+    fn coloured_point_jacobians_equal_the_per_column_ones_bit_for_bit() {
+        use crate::activity::{build_activity_problem, Activity, TaskSettings};
+        use crate::sts::{Scenario, StsSettings};
+        let mut cases = 0;
+        for activity in Activity::ALL {
+            for name in ["normal", "fused-stiff-S1-L5-L4"] {
+                let sc = Scenario { segments: 8, ..Scenario::named(name).unwrap() };
+                let p = build_activity_problem(activity, &TaskSettings::default(), &sc, &StsSettings::default()).unwrap();
+                let tr = Transcription::new(&p);
+                let nz = tr.nz;
+                let passes = tr.sp.colouring.passes.len();
+                assert!(passes < nz.div_ceil(CHUNK), "{activity:?} {name}: {passes} passes for {nz} columns");
+                let mut z = vec![0.0; tr.n_variables()];
+                tr.initial_point(&mut z);
+                for (k, v) in z.iter_mut().enumerate().skip(2) {
+                    *v += 0.05 * (1.0 + v.abs()) * ((k as f64) * 0.77).sin();
+                }
+                for p in [0, tr.np / 3, tr.np / 2, tr.np - 1] {
+                    let (o, t) = (tr.block(p), tr.time_of(&z, p));
+                    let (mut a, mut b) = (PointJac::default(), PointJac::default());
+                    tr.point_jac(t, &z[o..o + nz], &mut a);
+                    tr.point_jac_per_column(t, &z[o..o + nz], &mut b);
+                    let bits = |v: &[f64]| v.iter().map(|x| if *x == 0.0 { 0 } else { x.to_bits() }).collect::<Vec<u64>>();
+                    for (what, x, y) in [("f", &a.f, &b.f), ("jf", &a.jf, &b.jf), ("r", &a.r, &b.r), ("jr", &a.jr, &b.jr), ("gl", &a.gl, &b.gl), ("c", &a.c, &b.c), ("jc", &a.jc, &b.jc)] {
+                        assert_eq!(bits(x), bits(y), "{activity:?} {name} point {p}: {what}");
+                    }
+                    assert_eq!(a.l.to_bits(), b.l.to_bits());
+                    assert!(a.jf.iter().chain(&a.jr).chain(&a.jc).filter(|v| **v != 0.0).count() > 200);
+                    cases += 1;
+                }
+            }
+        }
+        assert_eq!(cases, 4 * 2 * Activity::ALL.len());
+    }
 
     #[test]
     fn tape_curvature_reproduces_the_finite_difference_curvature() {
