@@ -73,6 +73,7 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
     let settings = StsSettings::default();
     let (timings, sol) = sts_cold_warm_timings(now, &settings, "", false);
     out.extend(timings);
+    out.extend(kkt_factorisation_timing(now, &settings, ""));
 
     // the cup analyses over the last cold motion
     {
@@ -245,19 +246,47 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
     }
     let (c, w) = last.expect("three runs");
     let peak = |deg: f64| if with_peak { format!(", peak hip flexion {deg:.2}°") } else { String::new() };
+    let factorizations = |s: &crate::sts::StsSolution| s.attempts.iter().map(|a| a.factorizations).sum::<usize>();
     let timings = vec![
         Timing {
             name: format!("sit-to-stand normal, cold{suffix}"),
             median_ms: median(cold),
-            note: format!("{} iterations ({} / {}){}", c.result.iterations, c.result.status, w.result.status, peak(c.result.peak_hip_flexion_deg)),
+            note: format!(
+                "{} iterations, {} factorisations ({} / {}){}",
+                c.result.iterations,
+                factorizations(&c),
+                c.result.status,
+                w.result.status,
+                peak(c.result.peak_hip_flexion_deg)
+            ),
         },
         Timing {
             name: format!("sit-to-stand, warm after stiffness +0.1{suffix}"),
             median_ms: median(warm),
-            note: format!("{} iterations{}", w.result.iterations, peak(w.result.peak_hip_flexion_deg)),
+            note: format!("{} iterations, {} factorisations{}", w.result.iterations, factorizations(&w), peak(w.result.peak_hip_flexion_deg)),
         },
     ];
     (timings, c)
+}
+
+/// One numeric LDLᵀ factorisation of the normal spine's sit-to-stand KKT matrix with
+/// `settings` (its pattern, [`crate::nlp::time_kkt_factorisation`]): the part of every solver
+/// iteration that does not depend on the model, with the matrix's size and multiply-adds.
+fn kkt_factorisation_timing(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) -> Option<Timing> {
+    let problem = crate::sts::build_problem(&Scenario::named("normal").expect("built in"), settings).ok()?;
+    let nlp = crate::collocation::Transcription::new(&problem);
+    let (profile, ms) = crate::nlp::time_kkt_factorisation(&nlp, 9, now)?;
+    Some(Timing {
+        name: format!("KKT LDLᵀ factorisation, sit-to-stand{suffix}"),
+        median_ms: ms,
+        note: format!(
+            "dimension {}, {} factor entries, {} supernodes, {:.1} M multiply-adds",
+            profile.dimension,
+            profile.factor_entries,
+            profile.supernodes,
+            profile.flops / 1e6
+        ),
+    })
 }
 
 /// [`run`], then for each transcription of `meshes` other than the paper's (the one [`run`]
@@ -270,6 +299,7 @@ pub fn run_with_meshes(now: &dyn Fn() -> f64, include_table10: bool, meshes: &[c
         let settings = StsSettings { transcription: t, ..StsSettings::default() };
         let suffix = format!(" ({} mesh)", t.name());
         out.extend(sts_cold_warm_timings(now, &settings, &suffix, true).0);
+        out.extend(kkt_factorisation_timing(now, &settings, &suffix));
         out.extend(activity_timings(now, &settings, &suffix));
         if include_table10 {
             out.extend(table10_timings(now, &settings, &suffix));

@@ -186,6 +186,35 @@ impl LdltFactor {
         Some(inertia)
     }
 
+    /// The size and cost of this factorisation of the pattern `p`.
+    pub fn profile(&self, p: &SymPattern) -> KktProfile {
+        // Σ c_j² over the columns, c_j the column's entries below the diagonal (explicit zeros
+        // of merged supernodes included): the multiply-adds of the numeric factorisation.
+        let mut flops = 0.0;
+        let mut supernodes = 0;
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(sy) => {
+                let cp = sy.col_ptr();
+                for k in 0..p.dim {
+                    let c = (cp[k + 1] - cp[k]).saturating_sub(1) as f64;
+                    flops += c * c;
+                }
+            }
+            SymbolicCholeskyRaw::Supernodal(sy) => {
+                let (begin, end) = (sy.supernode_begin(), sy.supernode_end());
+                supernodes = sy.n_supernodes();
+                for sn in 0..supernodes {
+                    let (ncols, below) = (end[sn] - begin[sn], sy.supernode(sn).pattern().len());
+                    for j in 0..ncols {
+                        let c = (ncols - 1 - j + below) as f64;
+                        flops += c * c;
+                    }
+                }
+            }
+        }
+        KktProfile { dimension: p.dim, matrix_entries: p.row_idx.len(), factor_entries: self.symbolic.len_val(), supernodes, flops }
+    }
+
     /// Solves `K x = rhs` in place with the last successful factorisation.
     pub fn solve(&mut self, rhs: &mut [f64]) {
         debug_assert!(self.valid);
@@ -194,6 +223,70 @@ impl LdltFactor {
         let stack = MemStack::new(&mut self.buffer);
         ldlt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(rhs, n, 1), Par::Seq, stack);
     }
+}
+
+/// Size and cost of one KKT factorisation ([`crate::nlp::time_kkt_factorisation`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KktProfile {
+    /// Rows of the KKT matrix (free variables, slacks, constraint rows).
+    pub dimension: usize,
+    /// Stored entries of its lower triangle.
+    pub matrix_entries: usize,
+    /// Stored entries of the factor (with the dense blocks of its supernodes).
+    pub factor_entries: usize,
+    /// Supernodes of the factor (0 for a simplicial one).
+    pub supernodes: usize,
+    /// Multiply-adds of one numeric factorisation, Σ c_j² (c_j: the factor's entries below the
+    /// diagonal in column j).
+    pub flops: f64,
+}
+
+/// The KKT matrix of `problem`'s structure at its (clamped) initial point: the Hessian of the
+/// objective alone, Σ = I on every free variable and slack, the static −δ_c: quasi-definite,
+/// so it factorises without perturbation. Returns its profile and the median time (ms, read
+/// with `now`) of `reps` numeric factorisations. A factorisation without pivoting costs the
+/// same for any values of the same pattern, so this times the solver's factorisations of that
+/// problem. `None` if the symbolic analysis or the factorisation fails.
+pub fn time_kkt_factorisation<P: super::NlpProblem>(problem: &P, reps: usize, now: &dyn Fn() -> f64) -> Option<(KktProfile, f64)> {
+    use super::formulation::StructureKey;
+    let (n, m) = (problem.n_variables(), problem.n_constraints());
+    let (mut x_l, mut x_u, mut g_l, mut g_u) = (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
+    problem.bounds(&mut x_l, &mut x_u, &mut g_l, &mut g_u);
+    let key = StructureKey {
+        n,
+        m,
+        jac: problem.jacobian_structure(),
+        hess: problem.hessian_structure(),
+        fixed: (0..n).map(|j| x_l[j] == x_u[j]).collect(),
+        inequality: (0..m).map(|i| g_l[i] != g_u[i]).collect(),
+    };
+    let lay = Layout::new(&key);
+    let mut factor = LdltFactor::analyse(&lay.pattern)?;
+    let mut x = vec![0.0; n];
+    problem.initial_point(&mut x);
+    for j in 0..n {
+        x[j] = x[j].clamp(x_l[j], x_u[j]);
+    }
+    let mut jv = vec![0.0; key.jac.len()];
+    problem.jacobian_values(&x, &mut jv);
+    let mut hv = vec![0.0; key.hess.len()];
+    problem.hessian_values(&x, 1.0, &vec![0.0; m], &mut hv);
+    let profile = factor.profile(&lay.pattern);
+    let vals = {
+        let mut kkt = KktSystem::new(&lay, &mut factor, 0);
+        kkt.assemble(Some(&hv), &vec![1.0; lay.nw], 0.0, &jv, DELTA_C_STATIC);
+        kkt.vals
+    };
+    factor.factor(&lay.pattern, &vals)?;
+    let mut times: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t = now();
+            std::hint::black_box(factor.factor(&lay.pattern, &vals));
+            now() - t
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    Some((profile, times[times.len() / 2]))
 }
 
 /// Static δ_c: makes the KKT matrix quasi-definite (always factorisable without pivoting); the
@@ -563,6 +656,91 @@ mod tests {
         for i in 0..3 {
             assert!((b[i] - x_true[i]).abs() < 1e-12, "{b:?}");
         }
+    }
+
+    /// The profile's multiply-adds, Σ c_j², against an independent count: the fill of the
+    /// simplicial factor found by eliminating the permuted graph column by column (the
+    /// structure of column j is its own lower entries and its children's structures). The
+    /// supernodal factor counts at least as many (its dense blocks keep explicit zeros).
+    #[test]
+    fn the_factor_profile_counts_the_multiply_adds_of_the_elimination() {
+        use faer::sparse::linalg::SupernodalThreshold;
+        let (n, m) = (90, 40);
+        let mut entries = Vec::new();
+        for i in 0..n {
+            entries.push((i, i));
+            if i > 0 {
+                entries.push((i, i - 1));
+            }
+        }
+        for r in 0..m {
+            for k in 0..3 {
+                entries.push((n + r, (r * 5 + k * 23) % n));
+            }
+            entries.push((n + r, n + r));
+        }
+        let (p, _) = SymPattern::from_triplets(n + m, &entries);
+        let simplicial = CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL, ..Default::default() };
+        let f = LdltFactor::analyse_with(&p, simplicial).unwrap();
+        let prof = f.profile(&p);
+        // Independent count over the same ordering.
+        let dim = p.dim;
+        let perm: Vec<usize> = match f.symbolic.perm() {
+            Some(pm) => pm.arrays().0.iter().map(|&i| i as usize).collect(),
+            None => (0..dim).collect(),
+        };
+        let mut pos = vec![0; dim];
+        for (k, &v) in perm.iter().enumerate() {
+            pos[v] = k;
+        }
+        let mut adj = vec![std::collections::BTreeSet::new(); dim];
+        for j in 0..dim {
+            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                let i = p.row_idx[k];
+                if i != j {
+                    adj[pos[i]].insert(pos[j]);
+                    adj[pos[j]].insert(pos[i]);
+                }
+            }
+        }
+        let mut structure: Vec<std::collections::BTreeSet<usize>> = vec![Default::default(); dim];
+        let mut children = vec![Vec::new(); dim];
+        let (mut count, mut entries_below) = (0.0, 0);
+        for j in 0..dim {
+            let mut st: std::collections::BTreeSet<usize> = adj[j].iter().copied().filter(|&i| i > j).collect();
+            for &c in &children[j] {
+                let sc: &std::collections::BTreeSet<usize> = &structure[c];
+                st.extend(sc.iter().copied().filter(|&i| i > j));
+            }
+            if let Some(&parent) = st.iter().next() {
+                children[parent].push(j);
+            }
+            count += (st.len() * st.len()) as f64;
+            entries_below += st.len();
+            structure[j] = st;
+        }
+        assert_eq!(prof.flops, count);
+        assert_eq!(prof.factor_entries, dim + entries_below);
+        assert_eq!((prof.dimension, prof.supernodes), (n + m, 0));
+        assert!(count > (n + 3 * m) as f64, "some fill: {count}");
+        let supernodal = CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
+        let g = LdltFactor::analyse_with(&p, supernodal).unwrap().profile(&p);
+        assert!(g.supernodes > 0 && g.supernodes < dim && g.flops >= count, "{g:?}");
+    }
+
+    /// HS071's KKT matrix: 4 free variables, 1 slack (the inequality row), 2 rows; it
+    /// factorises, and the timing is a finite, non-negative median of the repetitions.
+    #[test]
+    fn the_kkt_factorisation_is_timed_on_the_problems_pattern() {
+        let clock = std::cell::Cell::new(0.0);
+        let now = || {
+            clock.set(clock.get() + 1.5);
+            clock.get()
+        };
+        let (prof, ms) = time_kkt_factorisation(&crate::nlp::problems::Hs071, 5, &now).unwrap();
+        assert_eq!(prof.dimension, 4 + 1 + 2);
+        assert!(prof.matrix_entries > 7 + 8 && prof.flops > 0.0, "{prof:?}");
+        assert_eq!(ms, 1.5, "each repetition reads the clock twice");
     }
 
     #[test]

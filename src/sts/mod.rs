@@ -661,6 +661,9 @@ pub struct SolveAttempt {
     /// As in [`StsResult::status`] (stalled for a first attempt stopped by the stall detector).
     pub status: SolveStatus,
     pub iterations: usize,
+    /// KKT factorisations of the run (one per iteration and one per inertia correction or
+    /// rejected solve).
+    pub factorizations: usize,
 }
 
 impl SolveAttempt {
@@ -672,6 +675,7 @@ impl SolveAttempt {
             tolerance: problem.options.nlp.tolerance,
             status,
             iterations: ocp.iterations,
+            factorizations: ocp.nlp.factorizations,
         }
     }
 }
