@@ -270,8 +270,8 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
 }
 
 /// One numeric LDLᵀ factorisation of the normal spine's sit-to-stand KKT matrix with
-/// `settings` (its pattern, [`crate::nlp::time_kkt_factorisation`]): the part of every solver
-/// iteration that does not depend on the model, with the matrix's size and multiply-adds.
+/// `settings` (its pattern, [`crate::nlp::time_kkt_factorisation`]): the sparse linear algebra
+/// of every solver iteration, with the matrix's size and multiply-adds.
 fn kkt_factorisation_timing(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) -> Option<Timing> {
     let problem = crate::sts::build_problem(&Scenario::named("normal").expect("built in"), settings).ok()?;
     let nlp = crate::collocation::Transcription::new(&problem);

@@ -661,8 +661,8 @@ pub struct SolveAttempt {
     /// As in [`StsResult::status`] (stalled for a first attempt stopped by the stall detector).
     pub status: SolveStatus,
     pub iterations: usize,
-    /// KKT factorisations of the run (one per iteration and one per inertia correction or
-    /// rejected solve).
+    /// KKT factorisations of the run, as `nlp::Solution::factorizations` counts them (one per
+    /// iteration, more where the inertia was corrected).
     pub factorizations: usize,
 }
 
