@@ -108,8 +108,7 @@ struct Sparsity {
     /// [`HessianMode::GaussNewtonConstraints`]: the [`CurvaturePlan`] of every set of active
     /// rows met so far (it depends on the set only).
     plans: RefCell<std::collections::HashMap<Vec<usize>, CurvaturePlan>>,
-    /// How [`Transcription::point_jac`] seeds the dual numbers (empty until probed: then one
-    /// column per lane).
+    /// How [`Transcription::point_jac`] seeds the dual numbers (empty until probed).
     colouring: Colouring,
 }
 
@@ -165,6 +164,20 @@ impl Colouring {
         let lanes: Vec<Vec<usize>> = groups.into_iter().map(|(_, cols)| cols).collect();
         let passes = lanes.chunks(CHUNK).map(|c| c.to_vec()).collect();
         Colouring { passes, rows_f, rows_r, rows_c, in_l }
+    }
+
+    /// Every one of the `nz` columns in a lane of its own and taken to enter every row (of
+    /// `n_rows` = [nx, nr, nc]) and ℓ: the probe's seeding, before the rows are known.
+    fn per_column(nz: usize, n_rows: [usize; 3]) -> Colouring {
+        let [nf, nr, nc] = n_rows;
+        let lanes: Vec<Vec<usize>> = (0..nz).map(|k| vec![k]).collect();
+        Colouring {
+            passes: lanes.chunks(CHUNK).map(|c| c.to_vec()).collect(),
+            rows_f: vec![(0..nf).collect(); nz],
+            rows_r: vec![(0..nr).collect(); nz],
+            rows_c: vec![(0..nc).collect(); nz],
+            in_l: vec![true; nz],
+        }
     }
 }
 
@@ -281,13 +294,14 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
         let mut pj = PointJac::default();
         let mut first: Option<PointJac> = None;
         let mut nonlinear = vec![false; nz];
+        let per_column = Colouring::per_column(nz, [nx, nr, nc]);
         for _ in 0..4 {
             let t = t0 + (0.5 + rand()) * (tf - t0);
             self.guess_at(t, &mut v);
             for val in v.iter_mut() {
                 *val += (1.0 + val.abs()) * 0.3 * rand();
             }
-            self.point_jac(t, &v, &mut pj);
+            self.point_jac_by(&per_column, t, &v, &mut pj);
             for k in 0..nz {
                 for i in 0..nx {
                     f_sup[i][k] |= pj.jf[i * nz + k] != 0.0;
@@ -623,17 +637,15 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
     }
 
     /// Values and derivatives at one point by dual numbers, seeded by the probed
-    /// [`Colouring`] (one column per lane before the probe).
+    /// [`Colouring`].
     fn point_jac(&self, t: f64, v: &[f64], out: &mut PointJac) {
+        debug_assert!(!self.sp.colouring.passes.is_empty(), "point_jac before the probe");
         self.point_jac_by(&self.sp.colouring, t, v, out);
     }
 
     /// [`Self::point_jac`] with the column groups of `col`: every entry outside a column's
-    /// probed rows is zero.
+    /// rows in `col` is zero.
     fn point_jac_by(&self, col: &Colouring, t: f64, v: &[f64], out: &mut PointJac) {
-        if col.passes.is_empty() {
-            return self.point_jac_per_column(t, v, out);
-        }
         let (nx, nz, nr, nc) = (self.nx, self.nz, self.nr, self.nc);
         out.f.resize(nx, 0.0);
         out.r.resize(nr, 0.0);
@@ -685,54 +697,6 @@ impl<'a, F: OcpFunctions> Transcription<'a, F> {
                     }
                 }
             }
-        }
-    }
-
-    /// Values and derivatives at one point, every column in a dual lane of its own (the
-    /// probe's, before the rows of each column are known).
-    fn point_jac_per_column(&self, t: f64, v: &[f64], out: &mut PointJac) {
-        let (nx, nz, nr, nc) = (self.nx, self.nz, self.nr, self.nc);
-        out.f.resize(nx, 0.0);
-        out.jf.resize(nx * nz, 0.0);
-        out.r.resize(nr, 0.0);
-        out.jr.resize(nr * nz, 0.0);
-        out.gl.resize(nz, 0.0);
-        out.c.resize(nc, 0.0);
-        out.jc.resize(nc * nz, 0.0);
-        let mut vars = vec![D::cst(0.0); nz];
-        let mut fd = vec![D::cst(0.0); nx];
-        let mut rd = vec![D::cst(0.0); nr];
-        let mut cd = vec![D::cst(0.0); nc];
-        let mut c0 = 0;
-        while c0 < nz {
-            for k in 0..nz {
-                vars[k] = if k >= c0 && k < c0 + CHUNK { D::var(v[k], k - c0) } else { D::cst(v[k]) };
-            }
-            let width = CHUNK.min(nz - c0);
-            let l = self.eval_point(t, &vars, &mut fd, &mut rd, &mut cd);
-            for i in 0..nx {
-                out.f[i] = fd[i].re;
-                for j in 0..width {
-                    out.jf[i * nz + c0 + j] = fd[i].eps[j];
-                }
-            }
-            for i in 0..nr {
-                out.r[i] = rd[i].re;
-                for j in 0..width {
-                    out.jr[i * nz + c0 + j] = rd[i].eps[j];
-                }
-            }
-            out.l = l.re;
-            for j in 0..width {
-                out.gl[c0 + j] = l.eps[j];
-            }
-            for i in 0..nc {
-                out.c[i] = cd[i].re;
-                for j in 0..width {
-                    out.jc[i * nz + c0 + j] = cd[i].eps[j];
-                }
-            }
-            c0 += CHUNK;
         }
     }
 
@@ -1373,7 +1337,7 @@ mod tests {
                     let (o, t) = (tr.block(p), tr.time_of(&z, p));
                     let (mut a, mut b) = (PointJac::default(), PointJac::default());
                     tr.point_jac(t, &z[o..o + nz], &mut a);
-                    tr.point_jac_per_column(t, &z[o..o + nz], &mut b);
+                    tr.point_jac_by(&Colouring::per_column(nz, [tr.nx, tr.nr, tr.nc]), t, &z[o..o + nz], &mut b);
                     let bits = |v: &[f64]| v.iter().map(|x| if *x == 0.0 { 0 } else { x.to_bits() }).collect::<Vec<u64>>();
                     for (what, x, y) in [("f", &a.f, &b.f), ("jf", &a.jf, &b.jf), ("r", &a.r, &b.r), ("jr", &a.jr, &b.jr), ("gl", &a.gl, &b.gl), ("c", &a.c, &b.c), ("jc", &a.jc, &b.jc)] {
                         assert_eq!(bits(x), bits(y), "{activity:?} {name} point {p}: {what}");
