@@ -21,6 +21,21 @@ pub(crate) struct StructureKey {
     pub(crate) inequality: Vec<bool>,
 }
 
+impl StructureKey {
+    /// The structure of a problem with these sparsity patterns and bounds: a variable with
+    /// `x_l = x_u` is fixed, a row with `g_l ≠ g_u` an inequality.
+    pub(crate) fn from_bounds(jac: Vec<(usize, usize)>, hess: Vec<(usize, usize)>, x_l: &[f64], x_u: &[f64], g_l: &[f64], g_u: &[f64]) -> StructureKey {
+        StructureKey {
+            n: x_l.len(),
+            m: g_l.len(),
+            jac,
+            hess,
+            fixed: x_l.iter().zip(x_u).map(|(l, u)| l == u).collect(),
+            inequality: g_l.iter().zip(g_u).map(|(l, u)| l != u).collect(),
+        }
+    }
+}
+
 /// Index bookkeeping of the internal formulation w = (free x, slacks), c(w) = 0.
 pub(crate) struct Layout {
     pub(crate) n: usize,

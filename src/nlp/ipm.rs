@@ -125,14 +125,7 @@ impl NlpSolver {
                 ));
             }
         }
-        let key = StructureKey {
-            n,
-            m,
-            jac,
-            hess,
-            fixed: (0..n).map(|j| x_l[j] == x_u[j]).collect(),
-            inequality: (0..m).map(|i| g_l[i] != g_u[i]).collect(),
-        };
+        let key = StructureKey::from_bounds(jac, hess, &x_l, &x_u, &g_l, &g_u);
         if self.cache.as_ref().map(|c| c.key != key).unwrap_or(true) {
             let layout = Layout::new(&key);
             let Some(factor) = LdltFactor::analyse(&layout.pattern) else {

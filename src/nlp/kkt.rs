@@ -252,14 +252,7 @@ pub fn time_kkt_factorisation<P: super::NlpProblem>(problem: &P, reps: usize, no
     let (n, m) = (problem.n_variables(), problem.n_constraints());
     let (mut x_l, mut x_u, mut g_l, mut g_u) = (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
     problem.bounds(&mut x_l, &mut x_u, &mut g_l, &mut g_u);
-    let key = StructureKey {
-        n,
-        m,
-        jac: problem.jacobian_structure(),
-        hess: problem.hessian_structure(),
-        fixed: (0..n).map(|j| x_l[j] == x_u[j]).collect(),
-        inequality: (0..m).map(|i| g_l[i] != g_u[i]).collect(),
-    };
+    let key = StructureKey::from_bounds(problem.jacobian_structure(), problem.hessian_structure(), &x_l, &x_u, &g_l, &g_u);
     let lay = Layout::new(&key);
     let mut factor = LdltFactor::analyse(&lay.pattern)?;
     let mut x = vec![0.0; n];

@@ -19,8 +19,8 @@
 //! - the primal–dual Newton step solves the symmetric KKT system
 //!   `[W + Σ + δ_w I, Aᵀ; A, −δ_c I]` by a sparse LDLᵀ factorisation (faer, AMD ordering,
 //!   supernodal or simplicial as faer's flop ratio picks) whose symbolic analysis is computed
-//!   once per problem structure and reused across iterations and solves; its inertia is read off the pivots and corrected by δ_w (§3.1);
-//!   iterative refinement removes the static δ_c;
+//!   once per problem structure and reused across iterations and solves; its inertia is read
+//!   off the pivots and corrected by δ_w (§3.1); iterative refinement removes the static δ_c;
 //! - a filter line search (§2.3–2.4: α_min of Eq. 23, second-order corrections, watchdog) with
 //!   the feasibility-restoration phase of §3.3 (the ℓ1 restoration problem with proximity term,
 //!   solved by this same method), which reports [`SolverStatus::Infeasible`] when it converges
