@@ -89,6 +89,7 @@ impl NlpSolver {
             constraint_violation: f64::NAN,
             dual_infeasibility: f64::NAN,
             factorizations: 0,
+            hessian_evaluations: 0,
             restoration_iterations: 0,
             mu_monotone_fallbacks: 0,
             mu_free_iterations: 0,
@@ -500,6 +501,7 @@ pub(crate) fn run(
         constraint_violation: f64::NAN,
         dual_infeasibility: f64::NAN,
         factorizations: 0,
+        hessian_evaluations: 0,
         restoration_iterations: 0,
         mu_monotone_fallbacks: 0,
         mu_free_iterations: 0,
@@ -576,6 +578,9 @@ pub(crate) fn run(
     let mut last_alpha = 0.0;
     let mut last_delta_w = 0.0;
     let mut hv = vec![0.0; lay.hess.len()];
+    // Iterations since `hv` was evaluated (`SolverOptions::hessian_reuse`); MAX: evaluate next.
+    let mut hessian_age = usize::MAX;
+    let mut hessian_evaluations = 0usize;
     let mut term = Termination::default();
     let mut shortened = 0usize;
     let mut watchdog: Option<Watchdog> = None;
@@ -664,11 +669,16 @@ pub(crate) fn run(
         iter += 1;
 
         // Newton direction.
-        problem.hessian_values(&it.pt.x, 1.0, &it.y, &mut hv);
-        if hv.iter().any(|v| !v.is_finite()) {
-            status = SolverStatus::NumericalError;
-            break;
+        if hessian_age >= opt.hessian_reuse {
+            problem.hessian_values(&it.pt.x, 1.0, &it.y, &mut hv);
+            if hv.iter().any(|v| !v.is_finite()) {
+                status = SolverStatus::NumericalError;
+                break;
+            }
+            hessian_age = 0;
+            hessian_evaluations += 1;
         }
+        hessian_age += 1;
         let found = match free_mode.as_ref() {
             None => direction(&ip, &mut kkt, &it, &gf, &jv, &hv, mu, None),
             Some(&(tau_free, mu_max, ref progress, n_b, dual_sq, primal_sq)) => {
@@ -781,6 +791,7 @@ pub(crate) fn run(
                     jv = wd.jv;
                     last_alpha = 0.0;
                     watchdog_reverted = true;
+                    hessian_age = usize::MAX;
                     continue;
                 }
             }
@@ -804,6 +815,10 @@ pub(crate) fn run(
                 // A step shortened by the line search counts towards the watchdog (not after a
                 // reverted watchdog: that search is the one the watchdog deferred).
                 shortened = if acc.alpha < alpha_max && !watchdog_reverted { shortened + 1 } else { 0 };
+                if acc.alpha < alpha_max || acc.soc.is_some() {
+                    // the model did not give a full step: a reused Hessian is not kept on
+                    hessian_age = usize::MAX;
+                }
                 watchdog_reverted = false;
                 if !take_step(&ip, &mut it, &mut gf, &mut jv, acc.pt, acc.alpha, &d, alpha_z, acc.soc, opt.soc_corrected_multipliers) {
                     status = SolverStatus::NumericalError;
@@ -850,6 +865,7 @@ pub(crate) fn run(
                 least_squares_multipliers(&ip, &mut kkt, &mut it, &gf, &jv, mu);
                 shortened = 0;
                 last_alpha = 0.0;
+                hessian_age = usize::MAX;
                 continue;
             }
         }
@@ -894,6 +910,7 @@ pub(crate) fn run(
         constraint_violation: ip.violation(&it.pt),
         dual_infeasibility: dual_inf,
         factorizations: kkt.factorizations,
+        hessian_evaluations,
         restoration_iterations: resto_iters,
         mu_monotone_fallbacks: adaptive.as_ref().map(|a| a.fallbacks).unwrap_or(0),
         mu_free_iterations: free_iterations,

@@ -43,6 +43,15 @@ pub struct SolverOptions {
     /// refinement can leave constraint-row residuals the size of near-active slacks, and so a
     /// different direction from Ipopt's (docs/solver.md, "Against Ipopt"). Default false.
     pub exact_refinement: bool,
+    /// Iterations that one evaluation of the Lagrangian Hessian serves: 1 evaluates it at every
+    /// iterate (Ipopt, which has no such option); k > 1 evaluates it at the first iterate and
+    /// then every k-th, and always at the first iterate after a restoration phase or a watchdog
+    /// return. The Newton steps in between use the older Hessian (the directions, not the
+    /// termination test, change: a solve still ends only when the optimality error at its own
+    /// iterate meets the tolerance). Worth it only when the Hessian is costly against a
+    /// factorisation and the start is close, as in a warm re-solve with an exact Hessian
+    /// (docs/solver.md, "Hessian reuse"). Default 1.
+    pub hessian_reuse: usize,
     /// 0: silent; 1: one line per iteration collected in [`Solution::log`]. Default 0.
     pub print_level: u8,
     /// Gradient-based scaling: objective and rows are scaled so that their gradients at the
@@ -174,6 +183,7 @@ impl Default for SolverOptions {
             backtrack_to_tiny_steps: false,
             max_refinement_steps: 8,
             exact_refinement: false,
+            hessian_reuse: 1,
             print_level: 0,
             scaling_max_gradient: 100.0,
             acceptable_tolerance: 1e-6,
@@ -236,6 +246,9 @@ impl SolverOptions {
                 format!("must be between 0 and 100, got {}", a.max_section_steps),
             ));
         }
+        if self.hessian_reuse == 0 || self.hessian_reuse > 1000 {
+            return Err(InputError::new("hessian_reuse", format!("must be between 1 and 1000, got {}", self.hessian_reuse)));
+        }
         if self.max_refinement_steps > 100 {
             return Err(InputError::new(
                 "max_refinement_steps",
@@ -296,6 +309,9 @@ pub struct Solution {
     pub dual_infeasibility: f64,
     /// Number of numerical KKT factorisations.
     pub factorizations: usize,
+    /// Evaluations of the Lagrangian Hessian by the main loop (fewer than `iterations` with
+    /// [`SolverOptions::hessian_reuse`] > 1; a restoration phase's own are not counted).
+    pub hessian_evaluations: usize,
     /// Iterations spent in the feasibility-restoration phase (included in `iterations`).
     pub restoration_iterations: usize,
     /// How often the adaptive μ strategy fell back from its oracle to the monotone rule (its

@@ -523,3 +523,38 @@ fn scan_for_restorations() {
         }
     }
 }
+
+#[test]
+fn with_a_reused_hessian_every_problem_still_reaches_its_published_optimum() {
+    // `hessian_reuse = 3`: the Hessian at the first iterate and every third after it (and after
+    // a shortened step, a restoration or a watchdog return). The directions change, not the
+    // termination test: every problem must still end at its published optimum, and the
+    // evaluations are counted (one per iteration without reuse).
+    let mut failures = Vec::new();
+    let (mut evaluations, mut iterations) = (0, 0);
+    for hs in hs::all().iter().filter(|h| h.name != "HS013") {
+        let (fresh, _) = solve_with(&Dense::new(hs), SolverOptions::default());
+        assert_eq!(fresh.hessian_evaluations, fresh.iterations - fresh.restoration_iterations, "{}", hs.name);
+        let (s, _) = solve_with(&Dense::new(hs), SolverOptions { hessian_reuse: 3, ..Default::default() });
+        eprintln!("{:6} {:>4} iterations, {:>4} Hessians ({:>4} and {:>4} fresh)  {:?}", hs.name, s.iterations, s.hessian_evaluations, fresh.iterations, fresh.hessian_evaluations, s.status);
+        assert!(s.hessian_evaluations <= s.iterations - s.restoration_iterations, "{}", hs.name);
+        evaluations += s.hessian_evaluations;
+        iterations += s.iterations;
+        if let Err(e) = check(hs, &s, 1.0) {
+            failures.push(e);
+        }
+    }
+    eprintln!("{evaluations} Hessians in {iterations} iterations");
+    assert!(evaluations < iterations, "{evaluations} Hessians in {iterations} iterations: nothing reused");
+    assert!(failures.is_empty(), "{} failed:\n{}", failures.len(), failures.join("\n"));
+}
+
+#[test]
+fn a_hessian_reuse_outside_1_to_1000_names_its_field() {
+    for k in [0, 1001] {
+        let e = NlpSolver::new(SolverOptions { hessian_reuse: k, ..Default::default() }).err().expect("rejected");
+        assert_eq!(e.field, "hessian_reuse");
+        assert!(e.to_string().contains("between 1 and 1000"), "{e}");
+    }
+    assert!(NlpSolver::new(SolverOptions { hessian_reuse: 1000, ..Default::default() }).is_ok());
+}
