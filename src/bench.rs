@@ -232,7 +232,8 @@ fn normal_and_stiffer() -> (Scenario, Scenario) {
 /// with the peak hip flexion when `with_peak`) and the last cold solution.
 fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str, with_peak: bool) -> (Vec<Timing>, crate::sts::StsSolution) {
     let (normal, stiffer) = normal_and_stiffer();
-    let (mut cold, mut warm) = (Vec::new(), Vec::new());
+    let (mut cold, mut warm, mut fresh) = (Vec::new(), Vec::new(), Vec::new());
+    let exact_warm = settings.transcription == crate::sts::Transcription::Converged;
     let mut last = None;
     for _ in 0..3 {
         let mut sts = SitToStand::new();
@@ -242,12 +243,21 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
         let t = now();
         let w = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
         warm.push(now() - t);
-        last = Some((c, w));
+        // side by side: the same warm re-solve with a fresh exact Hessian at every iterate
+        let f = exact_warm.then(|| {
+            sts.set_fresh_warm_hessians(true);
+            let t = now();
+            let f = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
+            fresh.push(now() - t);
+            f
+        });
+        last = Some((c, w, f));
     }
-    let (c, w) = last.expect("three runs");
+    let (c, w, f) = last.expect("three runs");
+    let hessians = |s: &crate::sts::StsSolution| s.attempts.iter().map(|a| a.hessian_evaluations).sum::<usize>();
     let peak = |deg: f64| if with_peak { format!(", peak hip flexion {deg:.2}°") } else { String::new() };
     let factorizations = |s: &crate::sts::StsSolution| s.attempts.iter().map(|a| a.factorizations).sum::<usize>();
-    let timings = vec![
+    let mut timings = vec![
         Timing {
             name: format!("sit-to-stand normal, cold{suffix}"),
             median_ms: median(cold),
@@ -263,9 +273,29 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
         Timing {
             name: format!("sit-to-stand, warm after stiffness +0.1{suffix}"),
             median_ms: median(warm),
-            note: format!("{} iterations, {} factorisations{}", w.result.iterations, factorizations(&w), peak(w.result.peak_hip_flexion_deg)),
+            note: format!(
+                "{} iterations, {} factorisations, {} Hessians{}",
+                w.result.iterations,
+                factorizations(&w),
+                hessians(&w),
+                peak(w.result.peak_hip_flexion_deg)
+            ),
         },
     ];
+    if let Some(f) = f {
+        timings.push(Timing {
+            name: format!("sit-to-stand, warm after stiffness +0.1, a Hessian every iteration{suffix}"),
+            median_ms: median(fresh),
+            note: format!(
+                "{} iterations, {} factorisations, {} Hessians{} (the row above reuses each for {} iterations)",
+                f.result.iterations,
+                factorizations(&f),
+                hessians(&f),
+                peak(f.result.peak_hip_flexion_deg),
+                crate::sts::WARM_HESSIAN_REUSE
+            ),
+        });
+    }
     (timings, c)
 }
 

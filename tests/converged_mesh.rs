@@ -250,3 +250,34 @@ fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_sol
     assert_eq!(warm.result.iterations, warm.attempts[0].iterations + warm.attempts[1].iterations);
     assert_eq!(warm.problem.options.hessian, HessianMode::GaussNewtonConstraints);
 }
+
+#[test]
+fn a_warm_re_solve_reuses_its_exact_hessian_and_ends_where_a_fresh_one_every_iteration_does() {
+    // WARM_HESSIAN_REUSE: the exact warm start evaluates the tape's Hessian at its start and
+    // every third iterate (and after any shortened step); against the same re-solve with a fresh
+    // Hessian at every iterate it takes no more iterations, evaluates fewer Hessians and ends
+    // at the same motion (the tolerance, not the Hessian, decides where a solve stops).
+    use hipspine::sts::WARM_HESSIAN_REUSE;
+    let s = converged();
+    for name in ["normal", "fusion-S1-L5-L4"] {
+        let sc = Scenario::named(name).unwrap();
+        let mut sts = SitToStand::new();
+        let cold = sts.solve(&sc, &s).unwrap();
+        let stepped = Scenario { stiffness_factor: sc.stiffness_factor + 0.1, name: "custom".into(), ..sc.clone() };
+        let reused = sts.solve_warm(&stepped, &s, &cold).unwrap();
+        sts.set_fresh_warm_hessians(true);
+        let fresh = sts.solve_warm(&stepped, &s, &cold).unwrap();
+        let hessians = |w: &hipspine::sts::StsSolution| w.attempts.iter().map(|a| a.hessian_evaluations).sum::<usize>();
+        eprintln!("{name}+0.1: reused {} iterations, {} Hessians; fresh {} and {}", reused.result.iterations, hessians(&reused), fresh.result.iterations, hessians(&fresh));
+        assert_eq!(reused.result.status, "converged", "{name}");
+        assert_eq!(fresh.result.status, "converged", "{name}");
+        assert_eq!(reused.problem.options.nlp.hessian_reuse, WARM_HESSIAN_REUSE, "{name}");
+        assert_eq!(fresh.problem.options.nlp.hessian_reuse, 1, "{name}");
+        assert_eq!(hessians(&fresh), fresh.result.iterations, "{name}");
+        assert!(hessians(&reused) < hessians(&fresh), "{name}");
+        assert!(reused.result.iterations <= fresh.result.iterations, "{name}");
+        let d = reused.result.peak_hip_flexion_deg - fresh.result.peak_hip_flexion_deg;
+        assert!(d.abs() <= 1e-3, "{name}: peak hip flexion {} vs {}", reused.result.peak_hip_flexion_deg, fresh.result.peak_hip_flexion_deg);
+        assert!((reused.result.objective / fresh.result.objective - 1.0).abs() <= 1e-6, "{name}: objective {} vs {}", reused.result.objective, fresh.result.objective);
+    }
+}

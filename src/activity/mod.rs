@@ -682,6 +682,11 @@ impl ActivitySolver {
         Ok(ActivitySolver { activity, task: task.clone(), sts, start })
     }
 
+    /// As [`SitToStand::set_fresh_warm_hessians`].
+    pub fn set_fresh_warm_hessians(&mut self, fresh: bool) {
+        self.sts.set_fresh_warm_hessians(fresh);
+    }
+
     /// Sets (or clears) the progress callback (iteration numbers).
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.sts.set_progress(progress);

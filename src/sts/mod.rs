@@ -85,6 +85,15 @@ pub const CONVERGED_COLD_ATTEMPT_ITERATIONS: usize = 200;
 /// in 36 with the Gauss–Newton-plus-constraints Hessian (docs/sit-to-stand.md).
 pub const EXACT_WARM_START_ITERATIONS: usize = 20;
 
+/// [`Transcription::Converged`]: iterations one exact Hessian serves in that warm re-solve
+/// (`nlp::SolverOptions::hessian_reuse`): evaluated at the warm start and at every third iterate
+/// after it (and after any shortened step). The tape's Hessian is 43 % of a native warm
+/// re-solve, more than its three factorisations; after a stiffness step of +0.1 the eight Table 10
+/// spines converge in the same 2–3 iterations, 1.13–1.27× faster, the peak hip flexion within
+/// 0.0005° (`cargo run --release --example warm_hessian_reuse`; docs/solver.md, "Hessian reuse in
+/// the warm re-solve").
+pub const WARM_HESSIAN_REUSE: usize = 3;
+
 /// The iteration cap of a first cold attempt (and of each neighbouring grid and continuation)
 /// of [`SitToStand::solve`] with `settings`' transcription.
 pub fn cold_attempt_iterations(settings: &StsSettings) -> usize {
@@ -664,6 +673,9 @@ pub struct SolveAttempt {
     /// KKT factorisations of the run, as `nlp::Solution::factorizations` counts them (one per
     /// iteration, more where the inertia was corrected).
     pub factorizations: usize,
+    /// Lagrangian Hessians the run evaluated (`nlp::Solution::hessian_evaluations`: one per
+    /// iteration, fewer with [`WARM_HESSIAN_REUSE`]).
+    pub hessian_evaluations: usize,
 }
 
 impl SolveAttempt {
@@ -676,6 +688,7 @@ impl SolveAttempt {
             status,
             iterations: ocp.iterations,
             factorizations: ocp.nlp.factorizations,
+            hessian_evaluations: ocp.nlp.hessian_evaluations,
         }
     }
 }
@@ -693,16 +706,19 @@ pub struct SitToStand {
     /// The problem of another motion, solved by the same cold, continuation, polish and warm
     /// strategy (`None`: the sit-to-stand of [`build_problem`]).
     builder: Option<Box<ProblemBuilder>>,
+    /// The exact warm start evaluates its Hessian at every iterate instead of reusing it
+    /// ([`WARM_HESSIAN_REUSE`]): the benchmark's side-by-side and the tests' reference.
+    fresh_warm_hessians: bool,
 }
 
 impl SitToStand {
     pub fn new() -> SitToStand {
-        SitToStand { solver: CollocationSolver::new(), progress: None, builder: None }
+        SitToStand { solver: CollocationSolver::new(), progress: None, builder: None, fresh_warm_hessians: false }
     }
 
     /// A solver of the motion that `builder` describes (same strategy as the sit-to-stand).
     pub fn with_builder(builder: Box<ProblemBuilder>) -> SitToStand {
-        SitToStand { solver: CollocationSolver::new(), progress: None, builder: Some(builder) }
+        SitToStand { solver: CollocationSolver::new(), progress: None, builder: Some(builder), fresh_warm_hessians: false }
     }
 
     fn build(&self, scenario: &Scenario, settings: &StsSettings) -> Result<OcpProblem<StsFunctions>, InputError> {
@@ -846,6 +862,12 @@ impl SitToStand {
         Ok(finish_with(scenario, settings, problem, ocp, attempts))
     }
 
+    /// `true`: warm re-solves on the converged mesh evaluate the exact Hessian at every iterate
+    /// (as before [`WARM_HESSIAN_REUSE`]); `false` (the default) reuse it.
+    pub fn set_fresh_warm_hessians(&mut self, fresh: bool) {
+        self.fresh_warm_hessians = fresh;
+    }
+
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.progress = progress;
@@ -919,6 +941,7 @@ impl SitToStand {
             let mut exact = problem.clone();
             exact.options.hessian = HessianMode::ExactTape;
             exact.options.nlp.max_iterations = EXACT_WARM_START_ITERATIONS.min(limit);
+            exact.options.nlp.hessian_reuse = if self.fresh_warm_hessians { 1 } else { WARM_HESSIAN_REUSE };
             let first = self.run(&exact, Some(&previous.ocp))?;
             if first.status == SolverStatus::Solved || first.iterations >= limit {
                 problem = exact;
