@@ -642,12 +642,18 @@ fn cli_convergence_table10_prints_one_row_per_solve_and_refuses_unknown_methods(
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v[0]["attempts"], "direct@10:iteration-limit/3");
+    // a Hessian reused for two iterations (the option path): the same three iterations run
+    let out = run(&[&base[..], &["--json", "--hessian-reuse", "2"]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v[0]["attempts"], "direct@10:iteration-limit/3");
     for (bad, field) in [
         (["--methods", "euler"], "--methods"),
         (["--grids", "5"], "--grids"),
         (["--scenarios", "x"], "--scenarios"),
         (["--hessian", "bfgs"], "--hessian"),
         (["--curvature-threshold", "-1"], "--curvature-threshold"),
+        (["--hessian-reuse", "0"], "--hessian-reuse"),
     ] {
         let mut a: Vec<&str> = vec!["convergence", "--table10"];
         a.extend(bad);

@@ -69,7 +69,8 @@ pub fn grids_from_args(args: &Args, default: &[usize]) -> Result<Vec<usize>, Str
 /// `hipspine convergence --table10 [--methods trapezoid,hermite-simpson] [--grids 10,15,…]
 /// [--scenarios normal,stiff,…] [--direct] [--nlp sts|defaults] [--log DIR] [--json]
 /// [--hessian gauss-newton|gn-constraints|exact|exact-tape] [--curvature-threshold X]
-/// [--mu monotone|adaptive|adaptive-probing] [--nlp-tolerance X] [--jump-quadrature] [--junctions]`.
+/// [--mu monotone|adaptive|adaptive-probing] [--nlp-tolerance X] [--jump-quadrature] [--junctions]
+/// [--mu-init X] [--hessian-reuse K]`.
 /// `--jump-quadrature`: each side of the seat-off (and seat contact) integrated with its own
 /// points (`CollocationOptions::jump_quadrature`); `--junctions`: the grid split at seat-off
 /// into two phases joined by a left and a right node (`CollocationOptions::junctions`).
@@ -171,6 +172,11 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         None => None,
         Some(v) => Some(v.parse::<f64>().ok().filter(|x| (1e-12..=1e3).contains(x)).ok_or_else(|| format!("`--mu-init`: `{v}` is not a number between 1e-12 and 1e3"))?),
     };
+    // `--hessian-reuse K`: iterations one Hessian evaluation serves (`SolverOptions::hessian_reuse`, 1)
+    let hessian_reuse = match args.string("hessian-reuse") {
+        None => None,
+        Some(v) => Some(v.parse::<usize>().ok().filter(|k| (1..=1000).contains(k)).ok_or_else(|| format!("`--hessian-reuse`: `{v}` is not a whole number between 1 and 1000"))?),
+    };
     args.finish()?;
     if !settings.transcription.is_paper() && methods.iter().any(|m| m != "hermite-simpson") {
         return Err("`--mesh converged` is Hermite–Simpson: give it with `--methods hermite-simpson`".into());
@@ -216,6 +222,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     || log_dir.is_some()
                     || mu_choice.is_some()
                     || mu_init.is_some()
+                    || hessian_reuse.is_some()
                 {
                     let base = if nlp_defaults {
                         SolverOptions::default()
@@ -235,6 +242,9 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     }
                     if let Some(m) = mu_init {
                         o.mu_init = m;
+                    }
+                    if let Some(k) = hessian_reuse {
+                        o.hessian_reuse = k;
                     }
                     if direct && !custom_hessian {
                         sts.solve_direct(&sc, &s, Some(o))
