@@ -45,12 +45,12 @@ pub struct SolverOptions {
     pub exact_refinement: bool,
     /// Iterations that one evaluation of the Lagrangian Hessian serves: 1 evaluates it at every
     /// iterate (Ipopt, which has no such option); k > 1 evaluates it at the first iterate and
-    /// then every k-th, and always at the first iterate after a restoration phase or a watchdog
-    /// return. The Newton steps in between use the older Hessian (the directions, not the
-    /// termination test, change: a solve still ends only when the optimality error at its own
-    /// iterate meets the tolerance). Worth it only when the Hessian is costly against a
-    /// factorisation and the start is close, as in a warm re-solve with an exact Hessian
-    /// (docs/solver.md, "Hessian reuse"). Default 1.
+    /// then every k-th, and afresh after a step the line search shortened or corrected, after a
+    /// restoration phase and after a watchdog return. The Newton steps in between use the older
+    /// Hessian (the directions, not the termination test, change: a solve still ends only when
+    /// the optimality error at its own iterate meets the tolerance). Worth it when the Hessian
+    /// is costly against a factorisation and the steps are full, as in a warm re-solve with an
+    /// exact Hessian (docs/solver.md, "Hessian reuse in the warm re-solve"). Default 1.
     pub hessian_reuse: usize,
     /// 0: silent; 1: one line per iteration collected in [`Solution::log`]. Default 0.
     pub print_level: u8,
