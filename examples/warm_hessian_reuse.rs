@@ -12,10 +12,6 @@ use hipspine::activity::{Activity, ActivitySolver, TaskSettings};
 use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription, SCENARIO_NAMES};
 use std::time::Instant;
 
-fn hessians(w: &StsSolution) -> usize {
-    w.attempts.iter().map(|a| a.hessian_evaluations).sum()
-}
-
 /// `solve(fresh)` alternately fresh and reused, `repeats` pairs: the row's text and the ratio.
 fn paired(repeats: usize, mut solve: impl FnMut(bool) -> StsSolution) -> (String, f64) {
     let mut ms = [0.0; 2];
@@ -31,7 +27,7 @@ fn paired(repeats: usize, mut solve: impl FnMut(bool) -> StsSolution) -> (String
                 " | {} {:3} it {:3} H {:>10} hip {:8.4}",
                 if fresh { "fresh" } else { "reuse" },
                 r.iterations,
-                hessians(&w),
+                w.hessian_evaluations(),
                 r.status.as_str(),
                 r.peak_hip_flexion_deg
             );

@@ -235,28 +235,31 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
     let (mut cold, mut warm, mut fresh) = (Vec::new(), Vec::new(), Vec::new());
     let exact_warm = settings.transcription == crate::sts::Transcription::Converged;
     let mut last = None;
-    for _ in 0..3 {
+    for run in 0..3 {
         let mut sts = SitToStand::new();
         let t = now();
         let c = sts.solve(&normal, settings).expect("valid scenario");
         cold.push(now() - t);
-        let t = now();
-        let w = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
-        warm.push(now() - t);
-        // side by side: the same warm re-solve with a fresh exact Hessian at every iterate
-        let f = exact_warm.then(|| {
-            sts.set_fresh_warm_hessians(true);
+        let warm_solve = |sts: &mut SitToStand, fresh_hessians: bool, times: &mut Vec<f64>| {
+            sts.set_fresh_warm_hessians(fresh_hessians);
             let t = now();
-            let f = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
-            fresh.push(now() - t);
-            f
-        });
+            let s = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
+            times.push(now() - t);
+            s
+        };
+        // side by side on the converged mesh, which goes first alternating: the warm re-solve
+        // as the planner runs it, and with a fresh exact Hessian at every iterate
+        let (w, f) = if exact_warm && run % 2 == 1 {
+            let f = warm_solve(&mut sts, true, &mut fresh);
+            (warm_solve(&mut sts, false, &mut warm), Some(f))
+        } else {
+            let w = warm_solve(&mut sts, false, &mut warm);
+            (w, exact_warm.then(|| warm_solve(&mut sts, true, &mut fresh)))
+        };
         last = Some((c, w, f));
     }
     let (c, w, f) = last.expect("three runs");
-    let hessians = |s: &crate::sts::StsSolution| s.attempts.iter().map(|a| a.hessian_evaluations).sum::<usize>();
     let peak = |deg: f64| if with_peak { format!(", peak hip flexion {deg:.2}°") } else { String::new() };
-    let factorizations = |s: &crate::sts::StsSolution| s.attempts.iter().map(|a| a.factorizations).sum::<usize>();
     let mut timings = vec![
         Timing {
             name: format!("sit-to-stand normal, cold{suffix}"),
@@ -264,7 +267,7 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
             note: format!(
                 "{} iterations, {} factorisations ({} / {}){}",
                 c.result.iterations,
-                factorizations(&c),
+                c.factorizations(),
                 c.result.status,
                 w.result.status,
                 peak(c.result.peak_hip_flexion_deg)
@@ -276,8 +279,8 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
             note: format!(
                 "{} iterations, {} factorisations, {} Hessians{}",
                 w.result.iterations,
-                factorizations(&w),
-                hessians(&w),
+                w.factorizations(),
+                w.hessian_evaluations(),
                 peak(w.result.peak_hip_flexion_deg)
             ),
         },
@@ -289,8 +292,8 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
             note: format!(
                 "{} iterations, {} factorisations, {} Hessians{} (the row above reuses each for {} iterations)",
                 f.result.iterations,
-                factorizations(&f),
-                hessians(&f),
+                f.factorizations(),
+                f.hessian_evaluations(),
                 peak(f.result.peak_hip_flexion_deg),
                 crate::sts::WARM_HESSIAN_REUSE
             ),

@@ -267,14 +267,13 @@ fn a_warm_re_solve_reuses_its_exact_hessian_and_ends_where_a_fresh_one_every_ite
         let reused = sts.solve_warm(&stepped, &s, &cold).unwrap();
         sts.set_fresh_warm_hessians(true);
         let fresh = sts.solve_warm(&stepped, &s, &cold).unwrap();
-        let hessians = |w: &hipspine::sts::StsSolution| w.attempts.iter().map(|a| a.hessian_evaluations).sum::<usize>();
-        eprintln!("{name}+0.1: reused {} iterations, {} Hessians; fresh {} and {}", reused.result.iterations, hessians(&reused), fresh.result.iterations, hessians(&fresh));
+        eprintln!("{name}+0.1: reused {} iterations, {} Hessians; fresh {} and {}", reused.result.iterations, reused.hessian_evaluations(), fresh.result.iterations, fresh.hessian_evaluations());
         assert_eq!(reused.result.status, "converged", "{name}");
         assert_eq!(fresh.result.status, "converged", "{name}");
         assert_eq!(reused.problem.options.nlp.hessian_reuse, WARM_HESSIAN_REUSE, "{name}");
         assert_eq!(fresh.problem.options.nlp.hessian_reuse, 1, "{name}");
-        assert_eq!(hessians(&fresh), fresh.result.iterations, "{name}");
-        assert!(hessians(&reused) < hessians(&fresh), "{name}");
+        assert_eq!(fresh.hessian_evaluations(), fresh.result.iterations, "{name}");
+        assert!(reused.hessian_evaluations() < fresh.hessian_evaluations(), "{name}");
         assert!(reused.result.iterations <= fresh.result.iterations, "{name}");
         let d = reused.result.peak_hip_flexion_deg - fresh.result.peak_hip_flexion_deg;
         assert!(d.abs() <= 1e-3, "{name}: peak hip flexion {} vs {}", reused.result.peak_hip_flexion_deg, fresh.result.peak_hip_flexion_deg);

@@ -642,11 +642,21 @@ fn cli_convergence_table10_prints_one_row_per_solve_and_refuses_unknown_methods(
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v[0]["attempts"], "direct@10:iteration-limit/3");
-    // a Hessian reused for two iterations (the option path): the same three iterations run
-    let out = run(&[&base[..], &["--json", "--hessian-reuse", "2"]].concat());
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v[0]["attempts"], "direct@10:iteration-limit/3");
+    // a Hessian reused for two iterations reaches the solver: the whole direct solve on 10
+    // segments evaluates fewer Hessians than it takes iterations, one per iteration without it
+    let full = ["convergence", "--table10", "--scenarios", "normal", "--grids", "10", "--methods", "trapezoid", "--direct", "--json"];
+    for k in ["1", "2"] {
+        let out = run(&[&full[..], &["--hessian-reuse", k]].concat());
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let (its, resto, h) = (v[0]["iterations"].as_u64().unwrap(), v[0]["restoration_iterations"].as_u64().unwrap(), v[0]["hessian_evaluations"].as_u64().unwrap());
+        assert_eq!(v[0]["status"], "converged", "k = {k}");
+        if k == "1" {
+            assert_eq!(h, its - resto, "k = 1: one Hessian per iteration");
+        } else {
+            assert!(h < its - resto, "k = 2: {h} Hessians in {its} iterations");
+        }
+    }
     for (bad, field) in [
         (["--methods", "euler"], "--methods"),
         (["--grids", "5"], "--grids"),

@@ -671,14 +671,17 @@ pub(crate) fn run(
         // Newton direction.
         if hessian_age >= opt.hessian_reuse {
             problem.hessian_values(&it.pt.x, 1.0, &it.y, &mut hv);
+            hessian_evaluations += 1;
             if hv.iter().any(|v| !v.is_finite()) {
                 status = SolverStatus::NumericalError;
                 break;
             }
             hessian_age = 0;
-            hessian_evaluations += 1;
         }
         hessian_age += 1;
+        // `hv` was evaluated at an earlier iterate (`hessian_reuse` > 1): a failure below is
+        // retried with a fresh Hessian before it counts.
+        let stale = hessian_age > 1;
         let found = match free_mode.as_ref() {
             None => direction(&ip, &mut kkt, &it, &gf, &jv, &hv, mu, None),
             Some(&(tau_free, mu_max, ref progress, n_b, dual_sq, primal_sq)) => {
@@ -717,6 +720,10 @@ pub(crate) fn run(
             }
         };
         let Some((d, delta_w, _)) = found else {
+            if stale {
+                hessian_age = usize::MAX;
+                continue;
+            }
             status = SolverStatus::NumericalError;
             break;
         };
@@ -825,6 +832,12 @@ pub(crate) fn run(
                     break;
                 }
                 last_alpha = acc.alpha;
+            }
+            None if stale => {
+                // no acceptable step along a reused Hessian's direction: a fresh one first
+                hessian_age = usize::MAX;
+                last_alpha = 0.0;
+                continue;
             }
             None => {
                 let Some(resto) = resto.as_deref_mut() else {

@@ -46,7 +46,9 @@ pub struct SolverOptions {
     /// Iterations that one evaluation of the Lagrangian Hessian serves: 1 evaluates it at every
     /// iterate (Ipopt, which has no such option); k > 1 evaluates it at the first iterate and
     /// then every k-th, and afresh after a step the line search shortened or corrected, after a
-    /// restoration phase and after a watchdog return. The Newton steps in between use the older
+    /// restoration phase and after a watchdog return; a direction from a reused Hessian that
+    /// fails (no factorisation, or no acceptable step) is computed again with a fresh one before
+    /// that failure counts. The Newton steps in between use the older
     /// Hessian (the directions, not the termination test, change: a solve still ends only when
     /// the optimality error at its own iterate meets the tolerance). Worth it when the Hessian
     /// is costly against a factorisation and the steps are full, as in a warm re-solve with an
@@ -309,8 +311,9 @@ pub struct Solution {
     pub dual_infeasibility: f64,
     /// Number of numerical KKT factorisations.
     pub factorizations: usize,
-    /// Evaluations of the Lagrangian Hessian by the main loop (fewer than `iterations` with
-    /// [`SolverOptions::hessian_reuse`] > 1; a restoration phase's own are not counted).
+    /// Evaluations of the Lagrangian Hessian by the main loop: one per iteration outside
+    /// restoration with [`SolverOptions::hessian_reuse`] = 1, fewer with more (a restoration
+    /// phase's own evaluations are not counted, nor are its iterations in this comparison).
     pub hessian_evaluations: usize,
     /// Iterations spent in the feasibility-restoration phase (included in `iterations`).
     pub restoration_iterations: usize,

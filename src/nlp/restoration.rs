@@ -252,7 +252,7 @@ pub(crate) fn restore(
         print_level: 0,
         acceptable_iterations: 0,
         watchdog_trigger: 0,
-        // A fresh Hessian at every restoration iterate, as Wächter & Biegler's §3.3.
+        // The restoration phase evaluates its Hessian at every iterate (no reuse).
         hessian_reuse: 1,
         // The restoration problem keeps the monotone rule (μ_R and ζ = √μ_R are set for it).
         mu_strategy: super::options::MuStrategy::Monotone,

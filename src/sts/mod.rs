@@ -87,7 +87,8 @@ pub const EXACT_WARM_START_ITERATIONS: usize = 20;
 
 /// [`Transcription::Converged`]: iterations one exact Hessian serves in that warm re-solve
 /// (`nlp::SolverOptions::hessian_reuse`): evaluated at the warm start and at every third iterate
-/// after it (and after any shortened step). The tape's Hessian is 43 % of a native warm
+/// after it (afresh after a shortened or corrected step, a restoration or a watchdog return,
+/// and before a failure counts). The tape's Hessian is 43 % of a native warm
 /// re-solve, more than its three factorisations; after a stiffness step of +0.1 the eight Table 10
 /// spines converge in the same 2–3 iterations, 1.13–1.27× faster, the peak hip flexion within
 /// 0.0005° (`cargo run --release --example warm_hessian_reuse`; docs/solver.md, "Hessian reuse in
@@ -657,6 +658,18 @@ pub struct StsSolution {
     pub result: StsResult,
     pub ocp: OcpSolution,
     pub problem: OcpProblem<StsFunctions>,
+}
+
+impl StsSolution {
+    /// KKT factorisations over every attempt.
+    pub fn factorizations(&self) -> usize {
+        self.attempts.iter().map(|a| a.factorizations).sum()
+    }
+
+    /// Lagrangian Hessian evaluations over every attempt.
+    pub fn hessian_evaluations(&self) -> usize {
+        self.attempts.iter().map(|a| a.hessian_evaluations).sum()
+    }
 }
 
 /// One NLP run of a solve.

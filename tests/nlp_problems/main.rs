@@ -531,21 +531,21 @@ fn with_a_reused_hessian_every_problem_still_reaches_its_published_optimum() {
     // termination test: every problem must still end at its published optimum, and the
     // evaluations are counted (one per iteration without reuse).
     let mut failures = Vec::new();
-    let (mut evaluations, mut iterations) = (0, 0);
+    let (mut evaluations, mut main_iterations, mut iterations) = (0, 0, 0);
     for hs in hs::all().iter().filter(|h| h.name != "HS013") {
         let (fresh, _) = solve_with(&Dense::new(hs), SolverOptions::default());
         assert_eq!(fresh.hessian_evaluations, fresh.iterations - fresh.restoration_iterations, "{}", hs.name);
         let (s, _) = solve_with(&Dense::new(hs), SolverOptions { hessian_reuse: 3, ..Default::default() });
         eprintln!("{:6} {:>4} iterations, {:>4} Hessians ({:>4} and {:>4} fresh)  {:?}", hs.name, s.iterations, s.hessian_evaluations, fresh.iterations, fresh.hessian_evaluations, s.status);
-        assert!(s.hessian_evaluations <= s.iterations - s.restoration_iterations, "{}", hs.name);
         evaluations += s.hessian_evaluations;
+        main_iterations += s.iterations - s.restoration_iterations;
         iterations += s.iterations;
         if let Err(e) = check(hs, &s, 1.0) {
             failures.push(e);
         }
     }
-    eprintln!("{evaluations} Hessians in {iterations} iterations");
-    assert!(evaluations < iterations, "{evaluations} Hessians in {iterations} iterations: nothing reused");
+    eprintln!("{evaluations} Hessians in {iterations} iterations ({main_iterations} outside restoration)");
+    assert!(evaluations < main_iterations, "{evaluations} Hessians in {main_iterations} iterations outside restoration: nothing reused");
     assert!(failures.is_empty(), "{} failed:\n{}", failures.len(), failures.join("\n"));
 }
 
@@ -557,4 +557,26 @@ fn a_hessian_reuse_outside_1_to_1000_names_its_field() {
         assert!(e.to_string().contains("between 1 and 1000"), "{e}");
     }
     assert!(NlpSolver::new(SolverOptions { hessian_reuse: 1000, ..Default::default() }).is_ok());
+}
+
+#[test]
+fn a_reused_hessian_still_solves_the_restoration_starts_and_reports_the_infeasible_disc() {
+    // One Hessian meant to serve 1000 iterations. From the starts of
+    // `a_restoration_phase_that_succeeds` the loop retakes a fresh Hessian after every
+    // shortened step and before a failed line search counts (these starts then need no
+    // restoration at all) and ends at the published optimum. The infeasible disc still goes
+    // through restoration and is still reported infeasible.
+    for (name, k, shift) in [("HS030", 10.0, 0.0), ("HS039", 1.0, 3.0)] {
+        let mut hs = find(name);
+        hs.x0 = hs.x0.iter().map(|v| k * v + shift).collect();
+        let (s, resto) = solve_with(&Dense::new(&hs), SolverOptions { hessian_reuse: 1000, ..Default::default() });
+        eprintln!("{name}: {:?} after {} iterations, {resto} in restoration, {} Hessians", s.status, s.iterations, s.hessian_evaluations);
+        assert!(s.hessian_evaluations >= 2 && s.hessian_evaluations < s.iterations, "{name}: {} Hessians", s.hessian_evaluations);
+        check(&hs, &s, 1.0).unwrap();
+    }
+    let hs = infeasible();
+    let (s, resto) = solve_with(&Dense::new(&hs), SolverOptions { hessian_reuse: 1000, ..Default::default() });
+    eprintln!("{}: {:?} after {} iterations ({resto} in restoration), {} Hessians", hs.name, s.status, s.iterations, s.hessian_evaluations);
+    assert_eq!(s.status, SolverStatus::Infeasible, "{:#?}", s.log);
+    assert!(resto > 0);
 }

@@ -72,7 +72,7 @@ MODEL_OPTIONS
                        --nlp-tolerance X  the NLP tolerance (default the settings' 5e-5)
                        --mu-init X     the NLP's initial barrier parameter (default 0.1)
                        --hessian-reuse K  iterations one Hessian evaluation serves, 1 … 1000
-                                       (default 1; a fresh one after a shortened step)
+                                       (default 1; SolverOptions::hessian_reuse)
   compare            The predicted sit-to-stand against a measured one, per angle: ranges of motion,
                      the paper's Eq. 12 and the RMS (its Table 8). Options as for `simulate`, and
                        --measured FILE CSV: header `percent,knee,hip,…` (any of the joints of

@@ -36,6 +36,9 @@ pub struct StudyRow {
     pub peak_hip_flexion_deg: f64,
     pub recommended_anteversion_deg: f64,
     pub restoration_iterations: usize,
+    /// Lagrangian Hessian evaluations over every NLP run (fewer than the iterations with
+    /// `--hessian-reuse` above 1).
+    pub hessian_evaluations: usize,
     /// Eq. (9) at the solution.
     pub objective: f64,
 }
@@ -296,6 +299,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     peak_hip_flexion_deg: sol.result.peak_hip_flexion_deg,
                     recommended_anteversion_deg: ant,
                     restoration_iterations: sol.ocp.nlp.restoration_iterations,
+                    hessian_evaluations: sol.hessian_evaluations(),
                     objective: sol.result.objective,
                 };
                 if let Some(dir) = log_dir
