@@ -43,7 +43,7 @@ mod scaling;
 pub use ipm::NlpSolver;
 pub use kkt::{time_kkt_factorisation, KktProfile};
 pub use options::{
-    AdaptiveMuOptions, IterationInfo, MuGlobalization, MuOracle, MuStrategy, Solution, SolverOptions, SolverStatus, WarmStart,
+    AdaptiveMuOptions, IterationInfo, HESSIAN_REUSE_MAX, MuGlobalization, MuOracle, MuStrategy, Solution, SolverOptions, SolverStatus, WarmStart,
 };
 
 /// A smooth nonlinear program (see the module docs for the mathematical form).

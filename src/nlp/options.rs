@@ -2,6 +2,9 @@
 
 use crate::error::InputError;
 
+/// The largest [`SolverOptions::hessian_reuse`].
+pub const HESSIAN_REUSE_MAX: usize = 1000;
+
 /// Settings of [`crate::nlp::NlpSolver`]. Defaults follow Ipopt 3.14 where it has the option.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverOptions {
@@ -248,8 +251,8 @@ impl SolverOptions {
                 format!("must be between 0 and 100, got {}", a.max_section_steps),
             ));
         }
-        if self.hessian_reuse == 0 || self.hessian_reuse > 1000 {
-            return Err(InputError::new("hessian_reuse", format!("must be between 1 and 1000, got {}", self.hessian_reuse)));
+        if !(1..=HESSIAN_REUSE_MAX).contains(&self.hessian_reuse) {
+            return Err(InputError::new("hessian_reuse", format!("must be between 1 and {HESSIAN_REUSE_MAX}, got {}", self.hessian_reuse)));
         }
         if self.max_refinement_steps > 100 {
             return Err(InputError::new(

@@ -726,12 +726,12 @@ pub struct SitToStand {
 
 impl SitToStand {
     pub fn new() -> SitToStand {
-        SitToStand { solver: CollocationSolver::new(), progress: None, builder: None, fresh_warm_hessians: false }
+        SitToStand::default()
     }
 
     /// A solver of the motion that `builder` describes (same strategy as the sit-to-stand).
     pub fn with_builder(builder: Box<ProblemBuilder>) -> SitToStand {
-        SitToStand { solver: CollocationSolver::new(), progress: None, builder: Some(builder), fresh_warm_hessians: false }
+        SitToStand { builder: Some(builder), ..SitToStand::default() }
     }
 
     fn build(&self, scenario: &Scenario, settings: &StsSettings) -> Result<OcpProblem<StsFunctions>, InputError> {

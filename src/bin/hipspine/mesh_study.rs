@@ -178,7 +178,10 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     // `--hessian-reuse K`: iterations one Hessian evaluation serves (`SolverOptions::hessian_reuse`, 1)
     let hessian_reuse = match args.string("hessian-reuse") {
         None => None,
-        Some(v) => Some(v.parse::<usize>().ok().filter(|k| (1..=1000).contains(k)).ok_or_else(|| format!("`--hessian-reuse`: `{v}` is not a whole number between 1 and 1000"))?),
+        Some(v) => {
+            let max = hipspine::nlp::HESSIAN_REUSE_MAX;
+            Some(v.parse::<usize>().ok().filter(|k| (1..=max).contains(k)).ok_or_else(|| format!("`--hessian-reuse`: `{v}` is not a whole number between 1 and {max}"))?)
+        }
     };
     args.finish()?;
     if !settings.transcription.is_paper() && methods.iter().any(|m| m != "hermite-simpson") {
