@@ -93,6 +93,7 @@ impl NlpSolver {
             restoration_iterations: 0,
             mu_monotone_fallbacks: 0,
             mu_free_iterations: 0,
+            filter_resets: 0,
             log: Vec::new(),
         };
         let (mut x_l, mut x_u, mut g_l, mut g_u) = (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
@@ -505,6 +506,7 @@ pub(crate) fn run(
         restoration_iterations: 0,
         mu_monotone_fallbacks: 0,
         mu_free_iterations: 0,
+        filter_resets: 0,
         log,
     };
     {
@@ -569,6 +571,7 @@ pub(crate) fn run(
     let theta_max = 1e4 * theta0.max(1.0);
     let theta_min = 1e-4 * theta0.max(1.0);
     let mut filter = Filter::default();
+    let (mut filter_rejections, mut filter_resets) = (0usize, 0usize);
     let mut tau = TAU_MIN.max(1.0 - mu);
     // μ_min: tol/10, and low enough that the unscaled complementarity μ/s_f can meet
     // `compl_tolerance` when the objective is scaled down.
@@ -808,9 +811,9 @@ pub(crate) fn run(
         }
 
         last_tiny = tiny_step(&it.pt.w, &d.dw);
-        let accepted = if last_tiny {
+        let (accepted, by_filter) = if last_tiny {
             let wt: Vec<f64> = it.pt.w.iter().zip(&d.dw).map(|(a, b)| a + alpha_max * b).collect();
-            ip.eval(&wt).map(|pt| super::linesearch::Accepted { pt, alpha: alpha_max, f_type: true, soc: None })
+            (ip.eval(&wt).map(|pt| super::linesearch::Accepted { pt, alpha: alpha_max, f_type: true, soc: None }), false)
         } else {
             search.run(&ip, &mut kkt, &it, &d, alpha_max)
         };
@@ -818,6 +821,16 @@ pub(crate) fn run(
             Some(acc) => {
                 if !acc.f_type {
                     filter.augment(theta, phi);
+                }
+                // Ipopt's filter reset: the filter alone rejected a trial in `filter_reset_trigger`
+                // consecutive searches
+                if filter_resets < opt.max_filter_resets {
+                    filter_rejections = if by_filter { filter_rejections + 1 } else { 0 };
+                    if filter_rejections >= opt.filter_reset_trigger {
+                        filter.clear();
+                        filter_resets += 1;
+                        filter_rejections = 0;
+                    }
                 }
                 // A step shortened by the line search counts towards the watchdog (not after a
                 // reverted watchdog: that search is the one the watchdog deferred).
@@ -927,6 +940,7 @@ pub(crate) fn run(
         restoration_iterations: resto_iters,
         mu_monotone_fallbacks: adaptive.as_ref().map(|a| a.fallbacks).unwrap_or(0),
         mu_free_iterations: free_iterations,
+        filter_resets,
         log,
     }
 }

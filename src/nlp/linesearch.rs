@@ -94,9 +94,26 @@ pub(crate) fn alpha_min(theta: f64, slope: f64, theta_min: f64) -> f64 {
 impl Search<'_> {
     /// Acceptance of a trial point (θ_t, φ_t) at step α: `Some(f_type)` or `None`.
     pub fn test(&self, th_t: f64, ph_t: f64, alpha: f64, slope: f64) -> Option<bool> {
-        if !ph_t.is_finite() || th_t > self.theta_max || !self.filter.acceptable(th_t, ph_t) {
-            return None;
+        self.verdict(th_t, ph_t, alpha, slope).ok()
+    }
+
+    /// As [`Self::test`], with the reason of a rejection: `Err(true)` when the trial point
+    /// passed every test but the filter's (what Ipopt's filter reset counts).
+    fn verdict(&self, th_t: f64, ph_t: f64, alpha: f64, slope: f64) -> Result<bool, bool> {
+        if !ph_t.is_finite() || th_t > self.theta_max {
+            return Err(false);
         }
+        let progress = self.progress(th_t, ph_t, alpha, slope).ok_or(false)?;
+        if self.filter.acceptable(th_t, ph_t) {
+            Ok(progress)
+        } else {
+            Err(true)
+        }
+    }
+
+    /// The sufficient-progress tests against the current iterate (switching condition and
+    /// Armijo, or the filter margins), without the filter itself.
+    fn progress(&self, th_t: f64, ph_t: f64, alpha: f64, slope: f64) -> Option<bool> {
         let switching = slope < 0.0 && alpha * (-slope).powf(S_PHI) > DELTA_SW * self.theta.powf(S_THETA);
         if self.theta <= self.theta_min && switching {
             return (ph_t <= self.phi + ETA_PHI * alpha * slope).then_some(true);
@@ -106,7 +123,15 @@ impl Search<'_> {
 
     /// Backtracking from α_max by halves down to α_min, with the second-order corrections on
     /// the first trial. `None`: no acceptable step (the caller enters restoration).
-    pub fn run(&self, ip: &Internal, kkt: &mut KktSystem, it: &Iterate, d: &Direction, alpha_max: f64) -> Option<Accepted> {
+    pub fn run(&self, ip: &Internal, kkt: &mut KktSystem, it: &Iterate, d: &Direction, alpha_max: f64) -> (Option<Accepted>, bool) {
+        let mut by_filter = false;
+        let accepted = self.search(ip, kkt, it, d, alpha_max, &mut by_filter);
+        (accepted, by_filter)
+    }
+
+    /// [`Self::run`]'s backtracking; `by_filter` is set when a trial point was rejected by the
+    /// filter alone.
+    fn search(&self, ip: &Internal, kkt: &mut KktSystem, it: &Iterate, d: &Direction, alpha_max: f64, by_filter: &mut bool) -> Option<Accepted> {
         let m = ip.lay.m;
         let mut a_min = alpha_min(self.theta, d.slope, self.theta_min);
         if self.backtrack_to_tiny_steps {
@@ -123,11 +148,12 @@ impl Search<'_> {
             };
             let th_t = norm_1(&pt.c);
             let ph_t = ip.barrier(&pt, self.mu);
-            if let Some(f_type) = self.test(th_t, ph_t, alpha, d.slope) {
-                return Some(Accepted { pt, alpha, f_type, soc: None });
+            match self.verdict(th_t, ph_t, alpha, d.slope) {
+                Ok(f_type) => return Some(Accepted { pt, alpha, f_type, soc: None }),
+                Err(filter) => *by_filter |= filter,
             }
             if first && self.second_order_correction && th_t >= self.theta && m > 0 {
-                if let Some(acc) = self.corrections(ip, kkt, it, d, alpha, &pt, th_t) {
+                if let Some(acc) = self.corrections(ip, kkt, it, d, alpha, &pt, th_t, by_filter) {
                     return Some(acc);
                 }
             }
@@ -148,6 +174,7 @@ impl Search<'_> {
         alpha: f64,
         trial: &Point,
         th_trial: f64,
+        by_filter: &mut bool,
     ) -> Option<Accepted> {
         let (nw, m) = (ip.lay.nw, ip.lay.m);
         let mut c_soc: Vec<f64> = (0..m).map(|i| alpha * it.pt.c[i] + trial.c[i]).collect();
@@ -164,8 +191,9 @@ impl Search<'_> {
             let ps = ip.eval(&ws)?;
             let th_s = norm_1(&ps.c);
             let ph_s = ip.barrier(&ps, self.mu);
-            if let Some(f_type) = self.test(th_s, ph_s, alpha, d.slope) {
-                return Some(Accepted { pt: ps, alpha, f_type, soc: Some((dws.to_vec(), sol[nw..].to_vec(), a_soc)) });
+            match self.verdict(th_s, ph_s, alpha, d.slope) {
+                Ok(f_type) => return Some(Accepted { pt: ps, alpha, f_type, soc: Some((dws.to_vec(), sol[nw..].to_vec(), a_soc)) }),
+                Err(filter) => *by_filter |= filter,
             }
             if th_s > KAPPA_SOC * th_old {
                 return None;

@@ -82,6 +82,15 @@ pub struct SolverOptions {
     /// point where the watchdog started; 0 disables it. Defaults 10 and 3.
     pub watchdog_trigger: usize,
     pub watchdog_trial_iterations: usize,
+    /// Filter reset (Ipopt `filter_reset_trigger`, `max_filter_resets`): when in this many
+    /// consecutive iterations the line search rejected a trial point that passed every other
+    /// test but the filter, the filter is emptied, at most `max_filter_resets` times in a
+    /// solve; 0 resets disables it. A warm start whose first step raises the barrier function
+    /// while it reduces the violation leaves a filter entry that then forbids every step that
+    /// raises the violation above that point's, and the iterates crawl (docs/solver.md, "The
+    /// filter reset"). Defaults 5 and 5 (Ipopt's).
+    pub filter_reset_trigger: usize,
+    pub max_filter_resets: usize,
     /// How the barrier parameter μ is updated (Ipopt `mu_strategy`). Default
     /// [`MuStrategy::Monotone`].
     pub mu_strategy: MuStrategy,
@@ -200,6 +209,8 @@ impl Default for SolverOptions {
             compl_tolerance: 1e-4,
             watchdog_trigger: 10,
             watchdog_trial_iterations: 3,
+            filter_reset_trigger: 5,
+            max_filter_resets: 5,
             mu_strategy: MuStrategy::Monotone,
             adaptive_mu: AdaptiveMuOptions::default(),
         }
@@ -230,6 +241,9 @@ impl SolverOptions {
         InputError::check_range("acceptable_dual_tolerance", self.acceptable_dual_tolerance, 1e-14, 1e20, "")?;
         InputError::check_range("dual_tolerance", self.dual_tolerance, 1e-14, 1e20, "")?;
         InputError::check_range("compl_tolerance", self.compl_tolerance, 1e-14, 1e10, "")?;
+        if self.filter_reset_trigger == 0 {
+            return Err(InputError::new("filter_reset_trigger", "must be at least 1, got 0"));
+        }
         let a = &self.adaptive_mu;
         InputError::check_range("adaptive_mu.mu_max_fact", a.mu_max_fact, 1e-6, 1e12, "")?;
         if let Some(v) = a.mu_max {
@@ -325,6 +339,8 @@ pub struct Solution {
     pub mu_monotone_fallbacks: usize,
     /// Iterations whose μ the adaptive strategy's oracle chose.
     pub mu_free_iterations: usize,
+    /// Times the filter was emptied by the filter reset ([`SolverOptions::max_filter_resets`]).
+    pub filter_resets: usize,
     /// One line per iteration when `print_level ≥ 1`.
     pub log: Vec<String>,
 }

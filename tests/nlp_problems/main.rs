@@ -492,11 +492,13 @@ fn infeasible_problems_are_reported_infeasible() {
 
 #[test]
 fn a_restoration_phase_that_succeeds() {
-    // HS030 from 10·x₀ = (10, 10, 10) and HS039 from x₀ + 3 = (5, 5, 5, 5): the filter line
+    // HS030 from 10·x₀ = (10, 10, 10) and HS020 from x₀ − 3 = (−5, −2): the filter line
     // search finds no acceptable step on the way (found by `scan_for_restorations`); the
     // restoration phase reduces the violation, returns, and the regular iteration converges to
     // the published optimum. Every restoration iteration is reported to the progress hook.
-    for (name, k, shift) in [("HS030", 10.0, 0.0), ("HS039", 1.0, 3.0)] {
+    // (HS039 from x₀ + 3, the second start before the filter reset, now needs no restoration:
+    // `the_filter_reset_spares_a_start_its_restoration`.)
+    for (name, k, shift) in [("HS030", 10.0, 0.0), ("HS020", 1.0, -3.0)] {
         let mut hs = find(name);
         hs.x0 = hs.x0.iter().map(|v| k * v + shift).collect();
         let (s, resto) = solve_with(&Dense::new(&hs), SolverOptions::default());
@@ -504,6 +506,27 @@ fn a_restoration_phase_that_succeeds() {
         assert!(resto > 0 && s.restoration_iterations == resto, "{resto} reported, {} counted", s.restoration_iterations);
         check(&hs, &s, 1.0).unwrap();
     }
+}
+
+#[test]
+fn the_filter_reset_spares_a_start_its_restoration() {
+    // HS039 from x₀ + 3 = (5, 5, 5, 5). Without the filter reset the filter alone rejects the
+    // trial points until the line search finds no step and the restoration phase runs; with
+    // Ipopt's reset (the default: 5 iterations in a row, at most 5 times) the filter is
+    // emptied and the regular iteration reaches the published optimum without it.
+    let mut hs = find("HS039");
+    hs.x0 = hs.x0.iter().map(|v| v + 3.0).collect();
+    let (off, resto_off) = solve_with(&Dense::new(&hs), SolverOptions { max_filter_resets: 0, ..Default::default() });
+    eprintln!("HS039 from x₀ + 3 without the reset: {:?} after {} iterations, {resto_off} in restoration", off.status, off.iterations);
+    assert!(resto_off > 0 && off.filter_resets == 0, "{resto_off} restoration iterations, {} resets", off.filter_resets);
+    let (on, resto_on) = solve_with(&Dense::new(&hs), SolverOptions::default());
+    eprintln!("HS039 from x₀ + 3 with the reset: {:?} after {} iterations, {} resets", on.status, on.iterations, on.filter_resets);
+    assert_eq!(resto_on, 0);
+    assert!(on.filter_resets >= 1 && on.filter_resets <= SolverOptions::default().max_filter_resets, "{}", on.filter_resets);
+    check(&hs, &on, 1.0).unwrap();
+    // a trigger of 0 would reset at every iteration: refused, the field named
+    let e = NlpSolver::new(SolverOptions { filter_reset_trigger: 0, ..Default::default() }).err().expect("refused");
+    assert_eq!(e.field, "filter_reset_trigger");
 }
 
 /// Stress starts (x₀ scaled and shifted) of every problem; prints those that enter restoration
@@ -561,11 +584,14 @@ fn a_hessian_reuse_outside_1_to_1000_names_its_field() {
 
 #[test]
 fn a_reused_hessian_still_solves_the_restoration_starts_and_reports_the_infeasible_disc() {
-    // One Hessian meant to serve 1000 iterations. From the starts of
-    // `a_restoration_phase_that_succeeds` the loop retakes a fresh Hessian after every
-    // shortened step and before a failed line search counts (these starts then need no
-    // restoration at all) and ends at the published optimum. The infeasible disc still goes
-    // through restoration and is still reported infeasible.
+    // One Hessian meant to serve 1000 iterations. From HS030 from 10·x₀ (a start of
+    // `a_restoration_phase_that_succeeds`) and HS039 from x₀ + 3 (one before the filter reset)
+    // the loop retakes a fresh Hessian after every shortened step and before a failed line
+    // search counts (these starts then need no restoration at all) and ends at the published
+    // optimum. (Not from every start: HS020 from x₀ − 3, the other start of that test, ends
+    // `Infeasible` with k ≥ 3, reset or not; docs/solver.md, "Hessian reuse in the warm
+    // re-solve".) The infeasible disc still goes through restoration and is still reported
+    // infeasible.
     for (name, k, shift) in [("HS030", 10.0, 0.0), ("HS039", 1.0, 3.0)] {
         let mut hs = find(name);
         hs.x0 = hs.x0.iter().map(|v| k * v + shift).collect();
@@ -580,3 +606,4 @@ fn a_reused_hessian_still_solves_the_restoration_starts_and_reports_the_infeasib
     assert_eq!(s.status, SolverStatus::Infeasible, "{:#?}", s.log);
     assert!(resto > 0);
 }
+
