@@ -373,6 +373,33 @@ fn warm_start_of_an_activity_after_a_stiffness_change_needs_fewer_iterations() {
     }
 }
 
+/// The warm re-solve that crawled: the fused-stiff S1–L5–L4 pick-up on the converged mesh after a
+/// stiffness step of +0.3 ended at the iteration limit of 500 before the filter reset (its first
+/// step raised the barrier function while it cut the violation, and the filter entry it left
+/// forbade every later step that raised the violation again; docs/solver.md, "The filter reset").
+/// With the reset it converges in a few dozen iterations, the reset having fired, to the
+/// motion a cold solve of the stiffer spine finds.
+#[test]
+fn a_warm_pick_up_that_crawled_to_the_iteration_limit_converges_with_the_filter_reset() {
+    let settings = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+    let spine = Scenario::named("fused-stiff-S1-L5-L4").unwrap();
+    let moved = Scenario { stiffness_factor: spine.stiffness_factor + 0.3, ..spine.clone() };
+    let mut solver = ActivitySolver::new(Activity::PickUp, &TaskSettings::default()).unwrap();
+    let cold = solver.solve(&spine, &settings).unwrap();
+    let warm = solver.solve_warm(&moved, &settings, &cold).unwrap();
+    let r = &warm.result.result;
+    let resets: usize = warm.solution.attempts.iter().map(|a| a.filter_resets).sum();
+    eprintln!("warm: {} after {} iterations, {resets} filter resets, {:.4}°, objective {:.8}", r.status, r.iterations, r.peak_hip_flexion_deg, r.objective);
+    assert!(r.status.is_converged(), "{}", r.status);
+    assert!(r.iterations <= 50, "{} iterations", r.iterations);
+    assert!(resets >= 1);
+    let mut fresh = ActivitySolver::new(Activity::PickUp, &TaskSettings::default()).unwrap();
+    let reference = fresh.solve(&moved, &settings).unwrap().result.result;
+    eprintln!("cold: {} after {} iterations, {:.4}°, objective {:.8}", reference.status, reference.iterations, reference.peak_hip_flexion_deg, reference.objective);
+    assert!((r.objective - reference.objective).abs() < 1e-6 * reference.objective, "{} vs {}", r.objective, reference.objective);
+    assert!((r.peak_hip_flexion_deg - reference.peak_hip_flexion_deg).abs() < 0.01);
+}
+
 /// Every new activity for the eight spines on `segments`: every one converges and passes the
 /// sit-to-stand's physical checks ([`physical_check_failures`]) but the documented
 /// [`INFEASIBLE`] cases, which say so. Prints one line per case (peak hip flexion, iterations).

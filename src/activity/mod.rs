@@ -687,6 +687,11 @@ impl ActivitySolver {
         self.sts.set_fresh_warm_hessians(fresh);
     }
 
+    /// As [`SitToStand::set_no_warm_filter_reset`].
+    pub fn set_no_warm_filter_reset(&mut self, off: bool) {
+        self.sts.set_no_warm_filter_reset(off);
+    }
+
     /// Sets (or clears) the progress callback (iteration numbers).
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.sts.set_progress(progress);

@@ -415,6 +415,12 @@ pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
         } else {
             SolverOptions::default().warm_start_mu
         },
+        // Ipopt's filter reset on the converged mesh (measured: it leaves the cold solves of
+        // the eight spines' five activities byte for byte, and halves the warm re-solves'
+        // iterations, docs/solver.md "The filter reset"); the paper's mesh keeps its cold
+        // numbers bit for bit without it ([`SitToStand::solve_warm`] turns it on for warm
+        // re-solves on both meshes).
+        max_filter_resets: if settings.transcription == Transcription::Converged { SolverOptions::default().max_filter_resets } else { 0 },
         ..Default::default()
     }
 }
@@ -689,6 +695,8 @@ pub struct SolveAttempt {
     /// Lagrangian Hessians the run evaluated (`nlp::Solution::hessian_evaluations`: one per
     /// iteration, fewer with [`WARM_HESSIAN_REUSE`]).
     pub hessian_evaluations: usize,
+    /// Times the run emptied its filter (`nlp::Solution::filter_resets`).
+    pub filter_resets: usize,
 }
 
 impl SolveAttempt {
@@ -702,6 +710,7 @@ impl SolveAttempt {
             iterations: ocp.iterations,
             factorizations: ocp.nlp.factorizations,
             hessian_evaluations: ocp.nlp.hessian_evaluations,
+            filter_resets: ocp.nlp.filter_resets,
         }
     }
 }
@@ -722,6 +731,9 @@ pub struct SitToStand {
     /// The exact warm start evaluates its Hessian at every iterate instead of reusing it
     /// ([`WARM_HESSIAN_REUSE`]): the benchmark's side-by-side and the tests' reference.
     fresh_warm_hessians: bool,
+    /// Warm re-solves run without the filter reset (`nlp::SolverOptions::max_filter_resets` =
+    /// 0), as before it: the side-by-side of `examples/warm_filter_reset.rs`.
+    no_warm_filter_reset: bool,
 }
 
 impl SitToStand {
@@ -881,6 +893,12 @@ impl SitToStand {
         self.fresh_warm_hessians = fresh;
     }
 
+    /// `true`: warm re-solves run without the filter reset (as before it); `false` (the
+    /// default) with Ipopt's.
+    pub fn set_no_warm_filter_reset(&mut self, off: bool) {
+        self.no_warm_filter_reset = off;
+    }
+
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.progress = progress;
@@ -943,6 +961,10 @@ impl SitToStand {
         previous: &StsSolution,
     ) -> Result<StsSolution, InputError> {
         let mut problem = self.build(scenario, settings)?;
+        // a warm start's first step can raise the barrier function while it reduces the
+        // violation; the filter entry it leaves then blocks the way (docs/solver.md, "The filter
+        // reset"): Ipopt's reset, on both meshes
+        problem.options.nlp.max_filter_resets = if self.no_warm_filter_reset { 0 } else { SolverOptions::default().max_filter_resets };
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
             && (previous.problem.bounds.final_time.upper - problem.bounds.final_time.upper).abs() < 1e-12;
         let (ocp, attempts) = if same_structure && settings.transcription == Transcription::Converged {
