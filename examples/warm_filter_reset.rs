@@ -1,12 +1,16 @@
-//! The filter reset in warm re-solves (`nlp::SolverOptions::max_filter_resets`, docs/solver.md
-//! "The filter reset"), side by side: each warm re-solve run without the reset
-//! (`set_no_warm_filter_reset(true)`, as before it) and with it (the planner's), from the same
-//! cold solution; iterations, filter resets, status and the peak hip flexion of each.
+//! Two changes to the warm re-solve, side by side from the same cold solution (docs/solver.md
+//! "The filter reset", docs/sit-to-stand.md "Where the fallback starts"): each warm re-solve
+//! run (a) without the filter reset and with the exact attempt's fallback from the warm start
+//! again, as before both; (b) with Ipopt's filter reset (`nlp::SolverOptions::max_filter_resets`);
+//! (c) with the reset and the fallback going on from where the exact attempt stopped when that
+//! reduced the optimality error (the planner's). Iterations, filter resets, status and the peak
+//! hip flexion of each.
 //!
 //! `cargo run --release --example warm_filter_reset [paper|converged] [STEPS]`: the five
 //! activities for normal, stiff, fusion-S1-L5-L4 and fused-stiff-S1-L5-L4 after each stiffness
-//! step of STEPS (default 0.02,0.1,0.3), on the converged mesh (the default) or the paper's.
-//! Iterations, not times, are compared (a row's time is printed for scale only).
+//! step of STEPS (default 0.02,0.1,0.3), on the converged mesh (the default) or the paper's (which
+//! has no exact attempt, so (b) and (c) agree there). Iterations, not times, are compared (a row's
+//! time is printed for scale only).
 
 use hipspine::activity::{Activity, ActivitySolver, TaskSettings};
 use hipspine::sts::{Scenario, StsSettings, Transcription};
@@ -22,8 +26,8 @@ fn main() {
     let steps: Vec<f64> = args.get(1).map(|s| s.split(',').map(|v| v.parse().expect("a step")).collect()).unwrap_or_else(|| vec![0.02, 0.1, 0.3]);
     let settings = StsSettings { transcription, ..StsSettings::default() };
     let spines = ["normal", "stiff", "fusion-S1-L5-L4", "fused-stiff-S1-L5-L4"];
-    println!("warm re-solves on the {} mesh: without the filter reset | with it", transcription.name());
-    let mut totals = [(0usize, 0usize); 2];
+    println!("warm re-solves on the {} mesh: (a) as before | (b) with the filter reset | (c) and the fallback onward (the planner's)", transcription.name());
+    let mut totals = [(0usize, 0usize); 3];
     let mut largest_change: f64 = 0.0;
     for activity in Activity::ALL {
         for name in spines {
@@ -33,10 +37,11 @@ fn main() {
             for &step in &steps {
                 let moved = Scenario { stiffness_factor: spine.stiffness_factor + step, ..spine.clone() };
                 let mut line = format!("{:13} {:22} +{step:<4}", activity.name(), name);
-                let mut peaks = [0.0; 2];
-                let mut both = true;
-                for (k, off) in [true, false].into_iter().enumerate() {
-                    solver.set_no_warm_filter_reset(off);
+                let mut peaks = [0.0; 3];
+                let mut all = true;
+                for (k, (no_reset, again)) in [(true, true), (false, true), (false, false)].into_iter().enumerate() {
+                    solver.set_no_warm_filter_reset(no_reset);
+                    solver.set_fallback_from_warm_start(again);
                     let t = Instant::now();
                     let warm = solver.solve_warm(&moved, &settings, &cold).expect("valid scenario");
                     let ms = t.elapsed().as_secs_f64() * 1e3;
@@ -45,19 +50,20 @@ fn main() {
                     totals[k].0 += r.iterations;
                     totals[k].1 += usize::from(!r.status.is_converged());
                     peaks[k] = r.peak_hip_flexion_deg;
-                    both &= r.status.is_converged();
+                    all &= r.status.is_converged();
                     line += &format!(" | {:3} it {} resets {:>15} hip {:8.3}° {:6.0} ms", r.iterations, resets, r.status.to_string(), r.peak_hip_flexion_deg, ms);
                 }
                 solver.set_no_warm_filter_reset(false);
-                if both {
-                    largest_change = largest_change.max((peaks[0] - peaks[1]).abs());
+                solver.set_fallback_from_warm_start(false);
+                if all {
+                    largest_change = largest_change.max((peaks[0] - peaks[1]).abs()).max((peaks[0] - peaks[2]).abs());
                 }
                 println!("{line}");
             }
         }
     }
     println!(
-        "total: {} iterations, {} not converged without the reset | {} iterations, {} not converged with it; where both converged the peak hip flexion moved by at most {:.3}°",
-        totals[0].0, totals[0].1, totals[1].0, totals[1].1, largest_change
+        "total: (a) {} iterations, {} not converged | (b) {} iterations, {} not converged | (c) {} iterations, {} not converged; where all three converged the peak hip flexion moved by at most {:.3}°",
+        totals[0].0, totals[0].1, totals[1].0, totals[1].1, totals[2].0, totals[2].1, largest_change
     );
 }

@@ -227,8 +227,11 @@ fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_sol
     // start, on the
     // converged transcription, normal spine, stiffness +0.1 (the planner solves the pick-up on
     // the paper's; this builds it on the converged one). The exact warm start does not converge
-    // within EXACT_WARM_START_ITERATIONS (alone it ran to the iteration limit of 500); the same
-    // start with the Gauss–Newton-plus-constraints Hessian converges.
+    // within EXACT_WARM_START_ITERATIONS (alone it ran to the iteration limit of 500); a run with
+    // the Gauss–Newton-plus-constraints Hessian converges. It goes on from the exact attempt's
+    // last iterate, which has the lower optimality error, and so needs fewer iterations than the
+    // same run from the warm start again (`set_fallback_from_warm_start(true)`, as before), to
+    // the same motion.
     use hipspine::activity::{build_activity_problem_from, Activity, ReachStart, TaskSettings};
     use hipspine::sts::EXACT_WARM_START_ITERATIONS;
     let task = TaskSettings::default();
@@ -244,11 +247,19 @@ fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_sol
     eprintln!("{:?}", warm.attempts);
     assert_eq!(warm.result.status, "converged", "{:?}", warm.attempts);
     let kinds: Vec<&str> = warm.attempts.iter().map(|a| a.kind).collect();
-    assert_eq!(kinds, vec!["exact warm", "warm"]);
+    assert_eq!(kinds, vec!["exact warm", "warm from the exact attempt"]);
     assert_eq!(warm.attempts[0].iterations, EXACT_WARM_START_ITERATIONS);
     assert_ne!(warm.attempts[0].status, "converged");
     assert_eq!(warm.result.iterations, warm.attempts[0].iterations + warm.attempts[1].iterations);
     assert_eq!(warm.problem.options.hessian, HessianMode::GaussNewtonConstraints);
+    sts.set_fallback_from_warm_start(true);
+    let again = sts.solve_warm(&stepped, &s, &cold).unwrap();
+    eprintln!("from the warm start again: {:?}", again.attempts);
+    assert_eq!(again.result.status, "converged");
+    assert_eq!(again.attempts.iter().map(|a| a.kind).collect::<Vec<_>>(), vec!["exact warm", "warm"]);
+    assert!(warm.result.iterations < again.result.iterations, "{} vs {}", warm.result.iterations, again.result.iterations);
+    assert!((warm.result.objective - again.result.objective).abs() < 1e-6 * again.result.objective);
+    assert!((warm.result.peak_hip_flexion_deg - again.result.peak_hip_flexion_deg).abs() < 0.01);
 }
 
 #[test]

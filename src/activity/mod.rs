@@ -692,6 +692,11 @@ impl ActivitySolver {
         self.sts.set_no_warm_filter_reset(off);
     }
 
+    /// As [`SitToStand::set_fallback_from_warm_start`].
+    pub fn set_fallback_from_warm_start(&mut self, again: bool) {
+        self.sts.set_fallback_from_warm_start(again);
+    }
+
     /// Sets (or clears) the progress callback (iteration numbers).
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.sts.set_progress(progress);

@@ -681,8 +681,9 @@ impl StsSolution {
 /// One NLP run of a solve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveAttempt {
-    /// "cold", "adaptive-mu restart", "neighbour grid", "continuation", "resume", "polish" or
-    /// "warm".
+    /// "cold", "adaptive-mu restart", "neighbour grid", "continuation", "resume", "polish",
+    /// "warm", "exact warm" (the converged mesh's exact-Hessian warm start that did not finish)
+    /// or "warm from the exact attempt" (its fallback, from where it stopped).
     pub kind: &'static str,
     pub segments: usize,
     pub tolerance: f64,
@@ -734,6 +735,13 @@ pub struct SitToStand {
     /// Warm re-solves run without the filter reset (`nlp::SolverOptions::max_filter_resets` =
     /// 0), as before it: the side-by-side of `examples/warm_filter_reset.rs`.
     no_warm_filter_reset: bool,
+    /// The exact warm start's fallback always starts from the warm start again, as before it
+    /// could go on from where the exact attempt stopped: the side-by-side of
+    /// `examples/warm_filter_reset.rs`.
+    fallback_from_warm_start: bool,
+    /// max(violation, scaled dual infeasibility) at the first and at the last iterate of the last
+    /// NLP run, outside restoration (NaN before any).
+    run_errors: (f64, f64),
 }
 
 impl SitToStand {
@@ -899,6 +907,13 @@ impl SitToStand {
         self.no_warm_filter_reset = off;
     }
 
+    /// `true`: the exact warm start's fallback starts from the warm start again, as before it
+    /// could go on from the exact attempt's last iterate; `false` (the default) goes on from
+    /// there when the exact attempt reduced the optimality error.
+    pub fn set_fallback_from_warm_start(&mut self, again: bool) {
+        self.fallback_from_warm_start = again;
+    }
+
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
     pub fn set_progress(&mut self, progress: Option<Box<dyn FnMut(usize)>>) {
         self.progress = progress;
@@ -938,9 +953,18 @@ impl SitToStand {
     fn run_with(&mut self, problem: &OcpProblem<StsFunctions>, warm: Option<&OcpSolution>, watch_stalls: bool) -> Result<OcpSolution, InputError> {
         let progress = &mut self.progress;
         let mut small = 0usize;
+        let errors = &mut self.run_errors;
+        *errors = (f64::NAN, f64::NAN);
         let mut callback = |info: &IterationInfo| {
             if let Some(p) = progress.as_mut() {
                 p(info.iteration);
+            }
+            if !info.restoration {
+                let e = info.constraint_violation.max(info.dual_infeasibility);
+                if errors.0.is_nan() {
+                    errors.0 = e;
+                }
+                errors.1 = e;
             }
             small = if info.iteration >= STALL_ARMED_FROM && info.step < STALL_STEP { small + 1 } else { 0 };
             !watch_stalls || small < STALL_STEPS
@@ -970,8 +994,10 @@ impl SitToStand {
         let (ocp, attempts) = if same_structure && settings.transcription == Transcription::Converged {
             // Near the solution Newton's local convergence is what a warm re-solve needs: the
             // exact Hessian (docs/sit-to-stand.md, "Warm re-solves on the converged mesh"), for
-            // at most EXACT_WARM_START_ITERATIONS; if that does not converge, the same warm start
-            // again with the cold solve's Hessian, in the iterations left.
+            // at most EXACT_WARM_START_ITERATIONS; if that does not converge, a run with the cold
+            // solve's Hessian in the iterations left: from where the exact attempt stopped if it
+            // reduced the optimality error there (docs/sit-to-stand.md, "Where the fallback
+            // starts"), else from the same warm start again.
             let limit = problem.options.nlp.max_iterations;
             let mut exact = problem.clone();
             exact.options.hessian = HessianMode::ExactTape;
@@ -984,9 +1010,12 @@ impl SitToStand {
                 (first, attempts)
             } else {
                 problem.options.nlp.max_iterations = limit - first.iterations;
-                let mut second = self.run(&problem, Some(&previous.ocp))?;
+                let (start_error, end_error) = self.run_errors;
+                let onward = !self.fallback_from_warm_start && first.status == SolverStatus::MaxIterations && end_error < start_error;
+                let mut second = self.run(&problem, Some(if onward { &first } else { &previous.ocp }))?;
                 // each attempt its own iterations; the solution counts both
-                let attempts = vec![SolveAttempt::of("exact warm", &exact, &first), SolveAttempt::of("warm", &problem, &second)];
+                let kind = if onward { "warm from the exact attempt" } else { "warm" };
+                let attempts = vec![SolveAttempt::of("exact warm", &exact, &first), SolveAttempt::of(kind, &problem, &second)];
                 second.iterations += first.iterations;
                 (second, attempts)
             }
