@@ -8,9 +8,10 @@
 //!
 //! `cargo run --release --example warm_filter_reset [paper|converged] [STEPS]`: the five
 //! activities for normal, stiff, fusion-S1-L5-L4 and fused-stiff-S1-L5-L4 after each stiffness
-//! step of STEPS (default 0.02,0.1,0.3), on the converged mesh (the default) or the paper's (which
-//! has no exact attempt, so (b) and (c) agree there). Iterations, not times, are compared (a row's
-//! time is printed for scale only).
+//! step of STEPS (default 0.02,0.1,0.3), on the converged mesh (the default) or the paper's
+//! (which has neither the reset nor an exact attempt, so the three columns agree there: a check
+//! that its numbers stay as they were). Iterations, not times, are compared (a row's time is
+//! printed for scale only).
 
 use hipspine::activity::{Activity, ActivitySolver, TaskSettings};
 use hipspine::sts::{Scenario, StsSettings, Transcription};

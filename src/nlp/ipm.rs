@@ -651,6 +651,7 @@ pub(crate) fn run(
                         Decision::Fixed { mu: new, reset } => {
                             if reset {
                                 filter.clear();
+                                filter_rejections = 0;
                                 tau = TAU_MIN.max(1.0 - new);
                             }
                             mu_free = false;
@@ -667,6 +668,7 @@ pub(crate) fn run(
                 mu = new_mu;
                 tau = TAU_MIN.max(1.0 - mu);
                 filter.clear();
+                filter_rejections = 0;
             }
         }
         iter += 1;
@@ -716,6 +718,7 @@ pub(crate) fn run(
                     mu = *new_mu;
                     tau = tau_free;
                     filter.clear();
+                    filter_rejections = 0;
                     mu_free = true;
                     free_iterations += 1;
                 }
@@ -811,26 +814,29 @@ pub(crate) fn run(
         }
 
         last_tiny = tiny_step(&it.pt.w, &d.dw);
+        // (accepted point, whether the line search ran and its last rejection was the filter's)
         let (accepted, by_filter) = if last_tiny {
             let wt: Vec<f64> = it.pt.w.iter().zip(&d.dw).map(|(a, b)| a + alpha_max * b).collect();
-            (ip.eval(&wt).map(|pt| super::linesearch::Accepted { pt, alpha: alpha_max, f_type: true, soc: None }), false)
+            (ip.eval(&wt).map(|pt| super::linesearch::Accepted { pt, alpha: alpha_max, f_type: true, soc: None }), None)
         } else {
-            search.run(&ip, &mut kkt, &it, &d, alpha_max)
+            let (acc, by_filter) = search.run(&ip, &mut kkt, &it, &d, alpha_max);
+            (acc, Some(by_filter))
         };
         match accepted {
             Some(acc) => {
-                if !acc.f_type {
-                    filter.augment(theta, phi);
-                }
-                // Ipopt's filter reset: the filter alone rejected a trial in `filter_reset_trigger`
-                // consecutive searches
-                if filter_resets < opt.max_filter_resets {
+                // Ipopt's filter reset, at the acceptance (before this iterate's own entry goes
+                // in): the last rejected trial was the filter's in `filter_reset_trigger`
+                // consecutive line searches; a tiny step, which skips the search, counts neither way
+                if let (Some(by_filter), true) = (by_filter, filter_resets < opt.max_filter_resets) {
                     filter_rejections = if by_filter { filter_rejections + 1 } else { 0 };
                     if filter_rejections >= opt.filter_reset_trigger {
                         filter.clear();
                         filter_resets += 1;
                         filter_rejections = 0;
                     }
+                }
+                if !acc.f_type {
+                    filter.augment(theta, phi);
                 }
                 // A step shortened by the line search counts towards the watchdog (not after a
                 // reverted watchdog: that search is the one the watchdog deferred).
@@ -863,6 +869,7 @@ pub(crate) fn run(
                     RestoOutcome::Returned { reset_filter } => {
                         if reset_filter {
                             filter.clear();
+                            filter_rejections = 0;
                         }
                     }
                     RestoOutcome::Infeasible => {

@@ -62,6 +62,30 @@ pub(crate) struct Accepted {
     pub soc: Option<(Vec<f64>, Vec<f64>, f64)>,
 }
 
+/// Why a trial point was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rejection {
+    /// φ not finite, or θ above θ_max.
+    Bound,
+    /// Too little progress against the current iterate (switching condition and Armijo, or the
+    /// filter margins).
+    Progress,
+    /// Enough progress, but not acceptable to the filter.
+    Filter,
+}
+
+impl Rejection {
+    /// Ipopt's `last_rejection_due_to_filter_`: set by a filter rejection, cleared by a
+    /// progress rejection, left as it was by a θ_max (or non-finite) rejection.
+    fn note(self, last_by_filter: &mut bool) {
+        match self {
+            Rejection::Filter => *last_by_filter = true,
+            Rejection::Progress => *last_by_filter = false,
+            Rejection::Bound => {}
+        }
+    }
+}
+
 /// The settings of one line search.
 pub(crate) struct Search<'a> {
     pub theta: f64,
@@ -97,17 +121,16 @@ impl Search<'_> {
         self.verdict(th_t, ph_t, alpha, slope).ok()
     }
 
-    /// As [`Self::test`], with the reason of a rejection: `Err(true)` when the trial point
-    /// passed every test but the filter's (what Ipopt's filter reset counts).
-    fn verdict(&self, th_t: f64, ph_t: f64, alpha: f64, slope: f64) -> Result<bool, bool> {
+    /// As [`Self::test`], with the reason of a rejection (what Ipopt's filter reset reads).
+    fn verdict(&self, th_t: f64, ph_t: f64, alpha: f64, slope: f64) -> Result<bool, Rejection> {
         if !ph_t.is_finite() || th_t > self.theta_max {
-            return Err(false);
+            return Err(Rejection::Bound);
         }
-        let progress = self.progress(th_t, ph_t, alpha, slope).ok_or(false)?;
+        let progress = self.progress(th_t, ph_t, alpha, slope).ok_or(Rejection::Progress)?;
         if self.filter.acceptable(th_t, ph_t) {
             Ok(progress)
         } else {
-            Err(true)
+            Err(Rejection::Filter)
         }
     }
 
@@ -122,15 +145,16 @@ impl Search<'_> {
     }
 
     /// Backtracking from α_max by halves down to α_min, with the second-order corrections on
-    /// the first trial. `None`: no acceptable step (the caller enters restoration).
+    /// the first trial. `None`: no acceptable step (the caller enters restoration). The flag
+    /// says whether the last rejected trial point (corrections included) was rejected by the
+    /// filter alone ([`Rejection::note`]), which Ipopt's filter reset counts.
     pub fn run(&self, ip: &Internal, kkt: &mut KktSystem, it: &Iterate, d: &Direction, alpha_max: f64) -> (Option<Accepted>, bool) {
         let mut by_filter = false;
         let accepted = self.search(ip, kkt, it, d, alpha_max, &mut by_filter);
         (accepted, by_filter)
     }
 
-    /// [`Self::run`]'s backtracking; `by_filter` is set when a trial point was rejected by the
-    /// filter alone.
+    /// [`Self::run`]'s backtracking, `by_filter` updated at every rejection.
     fn search(&self, ip: &Internal, kkt: &mut KktSystem, it: &Iterate, d: &Direction, alpha_max: f64, by_filter: &mut bool) -> Option<Accepted> {
         let m = ip.lay.m;
         let mut a_min = alpha_min(self.theta, d.slope, self.theta_min);
@@ -150,7 +174,7 @@ impl Search<'_> {
             let ph_t = ip.barrier(&pt, self.mu);
             match self.verdict(th_t, ph_t, alpha, d.slope) {
                 Ok(f_type) => return Some(Accepted { pt, alpha, f_type, soc: None }),
-                Err(filter) => *by_filter |= filter,
+                Err(why) => why.note(by_filter),
             }
             if first && self.second_order_correction && th_t >= self.theta && m > 0 {
                 if let Some(acc) = self.corrections(ip, kkt, it, d, alpha, &pt, th_t, by_filter) {
@@ -193,7 +217,7 @@ impl Search<'_> {
             let ph_s = ip.barrier(&ps, self.mu);
             match self.verdict(th_s, ph_s, alpha, d.slope) {
                 Ok(f_type) => return Some(Accepted { pt: ps, alpha, f_type, soc: Some((dws.to_vec(), sol[nw..].to_vec(), a_soc)) }),
-                Err(filter) => *by_filter |= filter,
+                Err(why) => why.note(by_filter),
             }
             if th_s > KAPPA_SOC * th_old {
                 return None;

@@ -415,11 +415,10 @@ pub fn sts_nlp_options(settings: &StsSettings) -> SolverOptions {
         } else {
             SolverOptions::default().warm_start_mu
         },
-        // Ipopt's filter reset on the converged mesh (measured: it leaves the cold solves of
-        // the eight spines' five activities byte for byte, and halves the warm re-solves'
-        // iterations, docs/solver.md "The filter reset"); the paper's mesh keeps its cold
-        // numbers bit for bit without it ([`SitToStand::solve_warm`] turns it on for warm
-        // re-solves on both meshes).
+        // Ipopt's filter reset on the converged mesh, cold and warm (measured: the cold solves
+        // of the eight spines' five activities come out byte for byte, the warm re-solves take
+        // far fewer iterations, docs/solver.md "The filter reset"); the paper's mesh keeps its
+        // numbers bit for bit without it.
         max_filter_resets: if settings.transcription == Transcription::Converged { SolverOptions::default().max_filter_resets } else { 0 },
         ..Default::default()
     }
@@ -733,14 +732,15 @@ pub struct SitToStand {
     /// ([`WARM_HESSIAN_REUSE`]): the benchmark's side-by-side and the tests' reference.
     fresh_warm_hessians: bool,
     /// Warm re-solves run without the filter reset (`nlp::SolverOptions::max_filter_resets` =
-    /// 0), as before it: the side-by-side of `examples/warm_filter_reset.rs`.
+    /// 0), as before it, on the converged mesh (the paper's has none): the side-by-side of
+    /// `examples/warm_filter_reset.rs`.
     no_warm_filter_reset: bool,
     /// The exact warm start's fallback always starts from the warm start again, as before it
     /// could go on from where the exact attempt stopped: the side-by-side of
     /// `examples/warm_filter_reset.rs`.
     fallback_from_warm_start: bool,
     /// max(violation, scaled dual infeasibility) at the first and at the last iterate of the last
-    /// NLP run, outside restoration (NaN before any).
+    /// NLP run, outside restoration (NaN when the run had none; (0, 0) before any run).
     run_errors: (f64, f64),
 }
 
@@ -902,7 +902,7 @@ impl SitToStand {
     }
 
     /// `true`: warm re-solves run without the filter reset (as before it); `false` (the
-    /// default) with Ipopt's.
+    /// default) with the mesh's setting (on for the converged mesh, off for the paper's).
     pub fn set_no_warm_filter_reset(&mut self, off: bool) {
         self.no_warm_filter_reset = off;
     }
@@ -985,10 +985,11 @@ impl SitToStand {
         previous: &StsSolution,
     ) -> Result<StsSolution, InputError> {
         let mut problem = self.build(scenario, settings)?;
-        // a warm start's first step can raise the barrier function while it reduces the
-        // violation; the filter entry it leaves then blocks the way (docs/solver.md, "The filter
-        // reset"): Ipopt's reset, on both meshes
-        problem.options.nlp.max_filter_resets = if self.no_warm_filter_reset { 0 } else { SolverOptions::default().max_filter_resets };
+        // (the filter reset is in the mesh's options, `sts_nlp_options`; off here only for the
+        // side by side of examples/warm_filter_reset.rs)
+        if self.no_warm_filter_reset {
+            problem.options.nlp.max_filter_resets = 0;
+        }
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
             && (previous.problem.bounds.final_time.upper - problem.bounds.final_time.upper).abs() < 1e-12;
         let (ocp, attempts) = if same_structure && settings.transcription == Transcription::Converged {

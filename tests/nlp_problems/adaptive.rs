@@ -274,7 +274,7 @@ fn compare(variants: &[(&str, SolverOptions)]) -> (Vec<Vec<String>>, Vec<usize>)
 
 /// The whole set with both strategies, iterations printed side by side; fails if any case
 /// fails with the default (monotone) or the adaptive strategy, or if adaptive needs more
-/// iterations over the set than monotone (docs/solver.md: 896 against 991).
+/// iterations over the set than monotone (docs/solver.md: 892 against 992 with the filter reset).
 #[test]
 fn the_problem_set_is_solved_with_adaptive_mu_too() {
     let variants = [

@@ -510,10 +510,10 @@ fn a_restoration_phase_that_succeeds() {
 
 #[test]
 fn the_filter_reset_spares_a_start_its_restoration() {
-    // HS039 from x₀ + 3 = (5, 5, 5, 5). Without the filter reset the filter alone rejects the
-    // trial points until the line search finds no step and the restoration phase runs; with
-    // Ipopt's reset (the default: 5 iterations in a row, at most 5 times) the filter is
-    // emptied and the regular iteration reaches the published optimum without it.
+    // HS039 from x₀ + 3 = (5, 5, 5, 5). Without the filter reset the line search at some point
+    // finds no acceptable step and the restoration phase runs; with Ipopt's reset (the default:
+    // after 5 iterations in a row whose last rejected trial was the filter's, at most 5 times)
+    // the regular iteration reaches the published optimum without it.
     let mut hs = find("HS039");
     hs.x0 = hs.x0.iter().map(|v| v + 3.0).collect();
     let (off, resto_off) = solve_with(&Dense::new(&hs), SolverOptions { max_filter_resets: 0, ..Default::default() });
@@ -606,4 +606,3 @@ fn a_reused_hessian_still_solves_the_restoration_starts_and_reports_the_infeasib
     assert_eq!(s.status, SolverStatus::Infeasible, "{:#?}", s.log);
     assert!(resto > 0);
 }
-
