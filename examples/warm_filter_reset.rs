@@ -47,7 +47,7 @@ fn main() {
                     let warm = solver.solve_warm(&moved, &settings, &cold).expect("valid scenario");
                     let ms = t.elapsed().as_secs_f64() * 1e3;
                     let r = &warm.result.result;
-                    let resets: usize = warm.solution.attempts.iter().map(|a| a.filter_resets).sum();
+                    let resets = warm.solution.filter_resets();
                     totals[k].0 += r.iterations;
                     totals[k].1 += usize::from(!r.status.is_converged());
                     peaks[k] = r.peak_hip_flexion_deg;

@@ -388,7 +388,7 @@ fn a_warm_pick_up_that_crawled_to_the_iteration_limit_converges_with_the_filter_
     let cold = solver.solve(&spine, &settings).unwrap();
     let warm = solver.solve_warm(&moved, &settings, &cold).unwrap();
     let r = &warm.result.result;
-    let resets: usize = warm.solution.attempts.iter().map(|a| a.filter_resets).sum();
+    let resets = warm.solution.filter_resets();
     eprintln!("warm: {} after {} iterations, {resets} filter resets, {:.4}°, objective {:.8}", r.status, r.iterations, r.peak_hip_flexion_deg, r.objective);
     assert!(r.status.is_converged(), "{}", r.status);
     assert!(r.iterations <= 50, "{} iterations", r.iterations);

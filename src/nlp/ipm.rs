@@ -571,7 +571,7 @@ pub(crate) fn run(
     let theta_max = 1e4 * theta0.max(1.0);
     let theta_min = 1e-4 * theta0.max(1.0);
     let mut filter = Filter::default();
-    let (mut filter_rejections, mut filter_resets) = (0usize, 0usize);
+    let mut filter_resets = 0usize;
     let mut tau = TAU_MIN.max(1.0 - mu);
     // μ_min: tol/10, and low enough that the unscaled complementarity μ/s_f can meet
     // `compl_tolerance` when the objective is scaled down.
@@ -651,7 +651,6 @@ pub(crate) fn run(
                         Decision::Fixed { mu: new, reset } => {
                             if reset {
                                 filter.clear();
-                                filter_rejections = 0;
                                 tau = TAU_MIN.max(1.0 - new);
                             }
                             mu_free = false;
@@ -668,7 +667,6 @@ pub(crate) fn run(
                 mu = new_mu;
                 tau = TAU_MIN.max(1.0 - mu);
                 filter.clear();
-                filter_rejections = 0;
             }
         }
         iter += 1;
@@ -718,7 +716,6 @@ pub(crate) fn run(
                     mu = *new_mu;
                     tau = tau_free;
                     filter.clear();
-                    filter_rejections = 0;
                     mu_free = true;
                     free_iterations += 1;
                 }
@@ -828,11 +825,8 @@ pub(crate) fn run(
                 // in): the last rejected trial was the filter's in `filter_reset_trigger`
                 // consecutive line searches; a tiny step, which skips the search, counts neither way
                 if let (Some(by_filter), true) = (by_filter, filter_resets < opt.max_filter_resets) {
-                    filter_rejections = if by_filter { filter_rejections + 1 } else { 0 };
-                    if filter_rejections >= opt.filter_reset_trigger {
-                        filter.clear();
+                    if filter.count_search(by_filter, opt.filter_reset_trigger) {
                         filter_resets += 1;
-                        filter_rejections = 0;
                     }
                 }
                 if !acc.f_type {
@@ -869,7 +863,6 @@ pub(crate) fn run(
                     RestoOutcome::Returned { reset_filter } => {
                         if reset_filter {
                             filter.clear();
-                            filter_rejections = 0;
                         }
                     }
                     RestoOutcome::Infeasible => {

@@ -16,10 +16,13 @@ const GAMMA_ALPHA: f64 = 0.05; // α_min safety factor γ_α
 /// `kappa_soc`), at most [`crate::nlp::SolverOptions::max_soc`] of them.
 const KAPPA_SOC: f64 = 0.99;
 
-/// The filter: pairs (θ, φ) a trial point must improve on in at least one.
+/// The filter: pairs (θ, φ) a trial point must improve on in at least one, and the count of
+/// Ipopt's filter reset.
 #[derive(Clone, Default)]
 pub(crate) struct Filter {
     entries: Vec<(f64, f64)>,
+    /// Consecutive line searches whose last rejected trial was the filter's.
+    filter_rejections: usize,
 }
 
 impl Filter {
@@ -32,8 +35,22 @@ impl Filter {
         self.entries.retain(|&(ft, fp)| !(ft >= t && fp >= p)); // dominated entries go
         self.entries.push((t, p));
     }
+    /// Empties the filter and its reset count (Ipopt's `Reset`: a new μ, a return from
+    /// restoration, the filter reset itself).
     pub fn clear(&mut self) {
         self.entries.clear();
+        self.filter_rejections = 0;
+    }
+    /// Ipopt's filter reset, at an accepted step: one more line search whose last rejected
+    /// trial was the filter's (`by_filter`), or the count starts again; at `trigger` in a row
+    /// the filter is emptied. True when it was.
+    pub fn count_search(&mut self, by_filter: bool, trigger: usize) -> bool {
+        self.filter_rejections = if by_filter { self.filter_rejections + 1 } else { 0 };
+        let reset = self.filter_rejections >= trigger;
+        if reset {
+            self.clear();
+        }
+        reset
     }
 }
 

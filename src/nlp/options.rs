@@ -83,7 +83,7 @@ pub struct SolverOptions {
     pub watchdog_trigger: usize,
     pub watchdog_trial_iterations: usize,
     /// Filter reset (Ipopt `filter_reset_trigger`, `max_filter_resets`): when in this many
-    /// consecutive iterations the line search rejected a trial point that passed every other
+    /// consecutive iterations the line search's last rejected trial point had passed every other
     /// test but the filter, the filter is emptied, at most `max_filter_resets` times in a
     /// solve; 0 resets disables it. A warm start whose first step raises the barrier function
     /// while it reduces the violation leaves a filter entry that then forbids every step that

@@ -675,6 +675,11 @@ impl StsSolution {
     pub fn hessian_evaluations(&self) -> usize {
         self.attempts.iter().map(|a| a.hessian_evaluations).sum()
     }
+
+    /// Filter resets over every attempt.
+    pub fn filter_resets(&self) -> usize {
+        self.attempts.iter().map(|a| a.filter_resets).sum()
+    }
 }
 
 /// One NLP run of a solve.
