@@ -83,6 +83,14 @@ pub fn run(now: &dyn Fn() -> f64, include_table10: bool) -> Vec<Timing> {
             sink += scan_orientations(&implant, &motion, &OrientationGrid::lewinnek(1f64.to_radians())).map(|s| s.min_aid_rad[0]).unwrap_or(0.0);
         });
         out.push(Timing { name: "Lewinnek scan 21×21 over the motion".into(), median_ms: scan, note: format!("{} samples", motion.len()) });
+        // the page's minimum-AID map (each plan draws one; the union of activities one per
+        // activity and one for the union)
+        let grid = crate::planner::analysis::map_grid();
+        let map = time_reps(now, 9, 3, || {
+            sink += scan_orientations(&implant, &motion, &grid).map(|s| s.min_aid_rad[0]).unwrap_or(0.0);
+        });
+        let cells = grid.inclinations().len() * grid.anteversions().len();
+        out.push(Timing { name: "minimum-AID map over the motion (the page's grid)".into(), median_ms: map, note: format!("{cells} orientations") });
         let opt = time_reps(now, 9, 3, || {
             sink += optimise_cup(&implant, &motion, &OptimiserSettings::default()).map(|r| r.min_aid_rad).unwrap_or(0.0);
         });

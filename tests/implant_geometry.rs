@@ -393,11 +393,16 @@ fn lewinnek_scan_values_minima_and_impinging_orientations() {
     // default 1° step: 21 × 21 orientations from (30°, 5°) to (50°, 25°)
     assert_eq!((scan.anteversion_rad.len(), scan.inclination_rad.len()), (21, 21));
     assert!(close(scan.anteversion_rad[20] / DEG, 25.0, 1e-9) && close(scan.inclination_rad[0] / DEG, 30.0, 1e-9));
-    for (k, i, j) in [(0, 0, 0), (30, 20, 20), (57, 3, 11), (100, 12, 0)] {
-        let cup = CupOrientation { inclination_rad: scan.inclination_rad[i], anteversion_rad: scan.anteversion_rad[j] };
-        assert!(close(scan.aid_at(k, i, j), imp.angular_impingement_distance(&cup, m.hip_flexion_rad[k]), 1e-13));
-        let tr = aid_trajectory(&imp, &cup, &m).unwrap();
-        assert!(close(scan.min_aid(i, j), tr.minimum.aid_rad, 1e-13));
+    // every orientation's minimum and its instant are those of Eq. (10) at every sample
+    for i in 0..21 {
+        for j in 0..21 {
+            let cup = CupOrientation { inclination_rad: scan.inclination_rad[i], anteversion_rad: scan.anteversion_rad[j] };
+            let aid: Vec<f64> = m.hip_flexion_rad.iter().map(|&q| imp.angular_impingement_distance(&cup, q)).collect();
+            let k = scan.critical_index[i * 21 + j];
+            assert!(close(scan.min_aid(i, j), aid[k], 1e-13) && aid.iter().all(|&a| a >= scan.min_aid(i, j) - 1e-13));
+            let tr = aid_trajectory(&imp, &cup, &m).unwrap();
+            assert!(close(scan.min_aid(i, j), tr.minimum.aid_rad, 1e-13));
+        }
     }
     assert!(!scan.impinging.is_empty(), "deep flexion must impinge somewhere in the zone");
     for o in &scan.impinging {
@@ -432,8 +437,8 @@ fn lewinnek_scan_of_100_samples_by_21_by_21_has_every_value() {
     let hip: Vec<f64> = (0..n).map(|k| (100.0 * (std::f64::consts::PI * k as f64 / (n - 1) as f64).sin()) * DEG).collect();
     let m = HipMotion::from_hip_flexion(time, hip).unwrap();
     let scan = scan_orientations(&imp, &m, &OrientationGrid::default()).unwrap();
-    assert_eq!(scan.aid_rad.len(), 100 * 21 * 21);
-    assert!(scan.aid_rad.iter().all(|v| v.is_finite()));
+    assert_eq!((scan.min_aid_rad.len(), scan.critical_index.len(), scan.instant_min_aid_rad.len()), (21 * 21, 21 * 21, 100));
+    assert!(scan.min_aid_rad.iter().chain(&scan.instant_min_aid_rad).all(|v| v.is_finite()));
     let r = optimise_cup(&imp, &m, &OptimiserSettings::default()).unwrap();
     assert!(r.min_aid_rad.is_finite());
 }

@@ -3,6 +3,7 @@
 //! impinge (minimum θ_AID ≤ 0).
 
 use super::geometry::{angle_between, impingement_side, Implant};
+use nalgebra::Vector3;
 use super::motion::{CriticalInstant, HipMotion};
 use super::orientation::CupOrientation;
 use crate::error::InputError;
@@ -101,9 +102,6 @@ pub struct OrientationScan {
     pub anteversion_rad: Vec<f64>,
     /// Inclination grid values (rad), ascending; index `i`.
     pub inclination_rad: Vec<f64>,
-    /// θ_AID (rad) at every instant and orientation, flattened: `[(k · n_inc + i) · n_ant + j]`
-    /// for sample `k`; see [`OrientationScan::aid_at`].
-    pub aid_rad: Vec<f64>,
     /// Per orientation (`[i · n_ant + j]`) the minimum over the motion of θ_AID (rad).
     pub min_aid_rad: Vec<f64>,
     /// Per orientation, the sample index of that minimum.
@@ -119,19 +117,15 @@ pub struct OrientationScan {
 }
 
 impl OrientationScan {
-    /// θ_AID (rad) at sample `k`, inclination index `i`, anteversion index `j`.
-    pub fn aid_at(&self, k: usize, i: usize, j: usize) -> f64 {
-        let (ni, nj) = (self.inclination_rad.len(), self.anteversion_rad.len());
-        self.aid_rad[(k * ni + i) * nj + j]
-    }
-
     /// Minimum over the motion of θ_AID (rad) at inclination index `i`, anteversion index `j`.
     pub fn min_aid(&self, i: usize, j: usize) -> f64 {
         self.min_aid_rad[i * self.anteversion_rad.len() + j]
     }
 }
 
-/// θ_AID over `grid` at every sample of `motion` (the neck axes are computed once per sample).
+/// θ_AID over `grid` and the samples of `motion`: its minimum over the motion per orientation
+/// and over the grid per sample (the neck axes are computed once per sample; θ_AID at one
+/// sample and orientation is `implant.angular_impingement_distance`).
 pub fn scan_orientations(implant: &Implant, motion: &HipMotion, grid: &OrientationGrid) -> Result<OrientationScan, InputError> {
     implant.validate()?;
     motion.validate()?;
@@ -139,29 +133,12 @@ pub fn scan_orientations(implant: &Implant, motion: &HipMotion, grid: &Orientati
     let necks = motion.neck_axes(implant);
     let ants = grid.anteversions();
     let incs = grid.inclinations();
-    let (ni, nj, nk) = (incs.len(), ants.len(), necks.len());
+    let (ni, nj) = (incs.len(), ants.len());
     let limit = implant.impingement_free_angle_rad();
     let cups: Vec<CupOrientation> =
         incs.iter().flat_map(|&inc| ants.iter().map(move |&ant| CupOrientation { inclination_rad: inc, anteversion_rad: ant })).collect();
     let axes: Vec<_> = cups.iter().map(|c| c.axis()).collect();
-    let mut aid_rad = vec![0.0; nk * ni * nj];
-    let mut min_aid_rad = vec![f64::INFINITY; ni * nj];
-    let mut critical_index = vec![0usize; ni * nj];
-    let mut instant_min_aid_rad = vec![f64::INFINITY; nk];
-    for (k, e) in necks.iter().enumerate() {
-        let row = &mut aid_rad[k * ni * nj..(k + 1) * ni * nj];
-        for (o, n) in axes.iter().enumerate() {
-            let a = limit - angle_between(e, n);
-            row[o] = a;
-            if a < min_aid_rad[o] {
-                min_aid_rad[o] = a;
-                critical_index[o] = k;
-            }
-            if a < instant_min_aid_rad[k] {
-                instant_min_aid_rad[k] = a;
-            }
-        }
-    }
+    let (min_aid_rad, critical_index, instant_min_aid_rad) = minima(limit, &necks, &axes);
     let entry = |o: usize| {
         let k = critical_index[o];
         ScannedOrientation {
@@ -191,7 +168,6 @@ pub fn scan_orientations(implant: &Implant, motion: &HipMotion, grid: &Orientati
     Ok(OrientationScan {
         anteversion_rad: ants,
         inclination_rad: incs,
-        aid_rad,
         min_aid_rad,
         critical_index,
         instant_min_aid_rad,
@@ -199,4 +175,111 @@ pub fn scan_orientations(implant: &Implant, motion: &HipMotion, grid: &Orientati
         best,
         impinging,
     })
+}
+
+/// How far above the least cosine a sample's (or an orientation's) cosine may lie and still be
+/// evaluated in [`minima`]. θ_AID = limit − ∠(e, n) is least where the angle is largest, i.e.
+/// where the cosine of unit vectors is least. A cosine larger by more than this margin means an
+/// angle smaller by more than it (|d cos θ / dθ| ≤ 1), far beyond the ~1e-15 rounding of either
+/// the cosine or `angle_between`: such a sample can neither be the minimum nor tie with it.
+const COSINE_MARGIN: f64 = 1e-9;
+
+/// Per orientation the minimum over the samples of `limit − ∠(neck, axis)` and its first sample,
+/// and per sample the minimum over the orientations: the same values and indices, bit for bit,
+/// as evaluating the angle at every pair, which was 80–90 % of a page's union of activities
+/// (`hipspine bench`, "scan"). Cosines are cheap (a dot product of normalised copies); the angle
+/// (`angle_between`: atan2 of the cross product's norm and the dot) is evaluated only for the
+/// pairs within [`COSINE_MARGIN`] of a least cosine, typically one or two per orientation.
+fn minima(limit: f64, necks: &[Vector3<f64>], axes: &[Vector3<f64>]) -> (Vec<f64>, Vec<usize>, Vec<f64>) {
+    let unit = |v: &Vector3<f64>| v / v.norm();
+    let e: Vec<Vector3<f64>> = necks.iter().map(unit).collect();
+    let n: Vec<Vector3<f64>> = axes.iter().map(unit).collect();
+    // first pass: the least cosine of each orientation (over the samples) and of each sample
+    let mut least_o = vec![f64::INFINITY; n.len()];
+    let mut least_k = vec![f64::INFINITY; e.len()];
+    for (o, n_o) in n.iter().enumerate() {
+        for (k, e_k) in e.iter().enumerate() {
+            let c = e_k.dot(n_o);
+            least_o[o] = least_o[o].min(c);
+            least_k[k] = least_k[k].min(c);
+        }
+    }
+    // second pass: the angle where a cosine is within the margin of either least one; samples
+    // in ascending order and a strict `<`, so the first sample of a tie is kept, as before
+    let mut min_aid = vec![f64::INFINITY; n.len()];
+    let mut critical = vec![0usize; n.len()];
+    let mut instant_min = vec![f64::INFINITY; e.len()];
+    for (o, n_o) in n.iter().enumerate() {
+        for (k, e_k) in e.iter().enumerate() {
+            let c = e_k.dot(n_o);
+            let (for_o, for_k) = (c <= least_o[o] + COSINE_MARGIN, c <= least_k[k] + COSINE_MARGIN);
+            if !(for_o || for_k) {
+                continue;
+            }
+            let a = limit - angle_between(&necks[k], &axes[o]);
+            if for_o && a < min_aid[o] {
+                min_aid[o] = a;
+                critical[o] = k;
+            }
+            if for_k && a < instant_min[k] {
+                instant_min[k] = a;
+            }
+        }
+    }
+    (min_aid, critical, instant_min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every pair evaluated, as the scan did before [`minima`].
+    fn every_pair(limit: f64, necks: &[Vector3<f64>], axes: &[Vector3<f64>]) -> (Vec<f64>, Vec<usize>, Vec<f64>) {
+        let mut min_aid = vec![f64::INFINITY; axes.len()];
+        let mut critical = vec![0usize; axes.len()];
+        let mut instant_min = vec![f64::INFINITY; necks.len()];
+        for (k, e) in necks.iter().enumerate() {
+            for (o, n) in axes.iter().enumerate() {
+                let a = limit - angle_between(e, n);
+                if a < min_aid[o] {
+                    min_aid[o] = a;
+                    critical[o] = k;
+                }
+                if a < instant_min[k] {
+                    instant_min[k] = a;
+                }
+            }
+        }
+        (min_aid, critical, instant_min)
+    }
+
+    #[test]
+    fn the_minima_are_those_of_every_pair_bit_for_bit() {
+        let implant = Implant::default();
+        let limit = implant.impingement_free_angle_rad();
+        let grid = crate::planner::analysis::map_grid();
+        let axes: Vec<Vector3<f64>> = grid
+            .inclinations()
+            .iter()
+            .flat_map(|&inc| grid.anteversions().into_iter().map(move |ant| CupOrientation { inclination_rad: inc, anteversion_rad: ant }.axis()))
+            .collect();
+        let deg = |d: f64| d.to_radians();
+        let motions: Vec<Vec<f64>> = vec![
+            // a rise and fall through deep flexion into extension (both rim sides)
+            (0..150).map(|k| deg(-20.0 + 145.0 * (std::f64::consts::PI * k as f64 / 149.0).sin())).collect(),
+            // a plateau: exact ties over many samples (the first one must be kept)
+            (0..60).map(|k| deg(if (20..40).contains(&k) { 118.0 } else { 90.0 + k as f64 * 0.1 })).collect(),
+            // samples a hair apart (near-ties in the angle)
+            (0..80).map(|k| deg(110.0 + 1e-10 * k as f64)).collect(),
+            // one sample
+            vec![deg(95.0)],
+        ];
+        for hip in motions {
+            let necks: Vec<Vector3<f64>> = hip.iter().map(|&q| implant.neck_axis(q)).collect();
+            let (fast, slow) = (minima(limit, &necks, &axes), every_pair(limit, &necks, &axes));
+            assert_eq!(fast.1, slow.1, "the critical samples");
+            assert!(fast.0.iter().zip(&slow.0).all(|(a, b)| a.to_bits() == b.to_bits()), "the minima over the motion");
+            assert!(fast.2.iter().zip(&slow.2).all(|(a, b)| a.to_bits() == b.to_bits()), "the minima over the grid");
+        }
+    }
 }
