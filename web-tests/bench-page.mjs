@@ -143,6 +143,7 @@ try {
   const allFirstMs = (await s.page.evaluate(() => performance.now())) - tAll;
   const coldByActivity = await s.page.evaluate(() => Object.fromEntries(Object.entries(window.hipspinePage.activities.views).map(([k, v]) => [k, v.ms])));
   const allMoves = [];
+  const unionMs = []; // activity_union on the main thread (Eq. 11 over the union, its six maps)
   for (let i = 0; i < 10; i++) {
     const k = (1.5 + 0.05 * i).toFixed(2);
     const before = await s.page.evaluate(() => window.hipspinePage.activities.unions);
@@ -150,10 +151,11 @@ try {
     await setInput(s.page, '#stiffness_factor', k);
     await unionDone(before);
     allMoves.push((await s.page.evaluate(() => performance.now())) - t);
+    unionMs.push(await s.page.evaluate(() => window.hipspinePage.activities.union.ms));
   }
   const warmByActivity = await s.page.evaluate(() => {
     const out = {};
-    for (const t of window.hipspinePage.activities.timings) if (t.warm) (out[t.activity] = out[t.activity] || []).push(t.ms);
+    for (const t of window.hipspinePage.activities.timings) if (t.warm) (out[t.activity] = out[t.activity] || []).push([t.ms, t.iterations]);
     return out;
   });
   const wasmBench = await s.page.evaluate(() => wasm_bindgen.run_benchmarks());
@@ -185,9 +187,11 @@ try {
   console.log(`  all five activities: first union ${allFirstMs.toFixed(0)} ms after choosing them (cold, one worker each)`);
   console.log(`  all five activities: slider move -> union redrawn  median ${median(allMoves).toFixed(0)} ms over ${allMoves.length} moves (min ${Math.min(...allMoves).toFixed(0)}, max ${Math.max(...allMoves).toFixed(0)})  [<= 600 ms]`);
   for (const [name, ms] of Object.entries(coldByActivity)) {
-    const w = warmByActivity[name] || [];
-    console.log(`    ${name.padEnd(14)} cold ${ms.toFixed(0)} ms in its worker; warm median ${w.length ? median(w).toFixed(0) : '—'} ms over ${w.length} moves`);
+    const w = (warmByActivity[name] || []).map((x) => x[0]);
+    const its = (warmByActivity[name] || []).map((x) => x[1]);
+    console.log(`    ${name.padEnd(14)} cold ${ms.toFixed(0)} ms in its worker; warm median ${w.length ? median(w).toFixed(0) : '—'} ms over ${w.length} moves (iterations ${its.join(' ')})`);
   }
+  console.log(`    the union (activity_union on the main thread: Eq. 11 over the union and its maps) median ${median(unionMs).toFixed(0)} ms (max ${Math.max(...unionMs).toFixed(0)})`);
   console.log(`  placement: P field + robust cup in the worker, round trip  median ${median(placementMs).toFixed(1)} ms over 10 technique changes (max ${Math.max(...placementMs).toFixed(1)}); map redraw with contours ${median(placementDrawMs).toFixed(1)} ms  [< 50 ms]`);
   console.log('\nSame benchmarks, native vs wasm (Chromium), one run, milliseconds');
   console.log('  benchmark'.padEnd(48) + 'native'.padStart(10) + 'wasm'.padStart(10) + '  ratio');
