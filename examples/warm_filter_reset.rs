@@ -14,7 +14,7 @@
 //! printed for scale only).
 
 use hipspine::activity::{Activity, ActivitySolver, TaskSettings};
-use hipspine::sts::{Scenario, StsSettings, Transcription};
+use hipspine::sts::{Scenario, StsSettings, Transcription, WarmVariants};
 use std::time::Instant;
 
 fn main() {
@@ -41,8 +41,7 @@ fn main() {
                 let mut peaks = [0.0; 3];
                 let mut all = true;
                 for (k, (no_reset, again)) in [(true, true), (false, true), (false, false)].into_iter().enumerate() {
-                    solver.set_no_warm_filter_reset(no_reset);
-                    solver.set_fallback_from_warm_start(again);
+                    solver.set_warm_variants(WarmVariants { no_filter_reset: no_reset, fallback_from_warm_start: again, ..Default::default() });
                     let t = Instant::now();
                     let warm = solver.solve_warm(&moved, &settings, &cold).expect("valid scenario");
                     let ms = t.elapsed().as_secs_f64() * 1e3;
@@ -54,8 +53,7 @@ fn main() {
                     all &= r.status.is_converged();
                     line += &format!(" | {:3} it {} resets {:>15} hip {:8.3}° {:6.0} ms", r.iterations, resets, r.status.to_string(), r.peak_hip_flexion_deg, ms);
                 }
-                solver.set_no_warm_filter_reset(false);
-                solver.set_fallback_from_warm_start(false);
+                solver.set_warm_variants(WarmVariants::default());
                 if all {
                     largest_change = largest_change.max((peaks[0] - peaks[1]).abs()).max((peaks[0] - peaks[2]).abs());
                 }

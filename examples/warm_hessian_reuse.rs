@@ -1,6 +1,6 @@
 //! The exact warm start's Hessian reuse (`sts::WARM_HESSIAN_REUSE`, docs/solver.md "Hessian
 //! reuse in the warm re-solve"), side by side: each warm re-solve on the converged mesh run
-//! alternately with a fresh exact Hessian at every iterate (`set_fresh_warm_hessians(true)`)
+//! alternately with a fresh exact Hessian at every iterate (`WarmVariants::fresh_hessians`)
 //! and with the reuse (the planner's), from the same cold solution; iterations, Hessians,
 //! status, peak hip flexion, and the paired time ratio (fresh / reuse, mean of `REPEATS` pairs).
 //!
@@ -9,7 +9,7 @@
 //! every other activity for normal, stiff and fusion-S1-L5-L4 after +0.1.
 
 use hipspine::activity::{Activity, ActivitySolver, TaskSettings};
-use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription, SCENARIO_NAMES};
+use hipspine::sts::{Scenario, SitToStand, StsSettings, StsSolution, Transcription, WarmVariants, SCENARIO_NAMES};
 use std::time::Instant;
 
 /// `solve(fresh)` alternately fresh and reused, `repeats` pairs: the row's text and the ratio.
@@ -49,7 +49,7 @@ fn main() {
         for &step in &steps {
             let moved = Scenario { stiffness_factor: sc.stiffness_factor + step, name: "custom".into(), ..sc.clone() };
             let (text, ratio) = paired(repeats, |fresh| {
-                sts.set_fresh_warm_hessians(fresh);
+                sts.set_warm_variants(WarmVariants { fresh_hessians: fresh, ..Default::default() });
                 sts.solve_warm(&moved, &settings, &cold).expect("valid")
             });
             ratios.push(ratio);
@@ -63,7 +63,7 @@ fn main() {
             let mut solver = ActivitySolver::new(activity, &TaskSettings::default()).expect("valid task");
             let cold = solver.solve(&sc, &settings).expect("valid");
             let (text, ratio) = paired(repeats, |fresh| {
-                solver.set_fresh_warm_hessians(fresh);
+                solver.set_warm_variants(WarmVariants { fresh_hessians: fresh, ..Default::default() });
                 solver.solve_warm(&moved, &settings, &cold).expect("valid").solution
             });
             ratios.push(ratio);

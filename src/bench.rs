@@ -249,7 +249,7 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
         let c = sts.solve(&normal, settings).expect("valid scenario");
         cold.push(now() - t);
         let warm_solve = |sts: &mut SitToStand, fresh_hessians: bool, times: &mut Vec<f64>| {
-            sts.set_fresh_warm_hessians(fresh_hessians);
+            sts.set_warm_variants(crate::sts::WarmVariants { fresh_hessians, ..Default::default() });
             let t = now();
             let s = sts.solve_warm(&stiffer, settings, &c).expect("valid scenario");
             times.push(now() - t);

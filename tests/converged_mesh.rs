@@ -230,7 +230,7 @@ fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_sol
     // within EXACT_WARM_START_ITERATIONS (alone it ran to the iteration limit of 500); a run with
     // the Gauss–Newton-plus-constraints Hessian converges. It goes on from the exact attempt's
     // last iterate, which has the lower optimality error, and so needs fewer iterations than the
-    // same run from the warm start again (`set_fallback_from_warm_start(true)`, as before), to
+    // same run from the warm start again (`WarmVariants::fallback_from_warm_start`, as before), to
     // the same motion.
     use hipspine::activity::{build_activity_problem_from, Activity, ReachStart, TaskSettings};
     use hipspine::sts::EXACT_WARM_START_ITERATIONS;
@@ -252,7 +252,7 @@ fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_sol
     assert_ne!(warm.attempts[0].status, "converged");
     assert_eq!(warm.result.iterations, warm.attempts[0].iterations + warm.attempts[1].iterations);
     assert_eq!(warm.problem.options.hessian, HessianMode::GaussNewtonConstraints);
-    sts.set_fallback_from_warm_start(true);
+    sts.set_warm_variants(hipspine::sts::WarmVariants { fallback_from_warm_start: true, ..Default::default() });
     let again = sts.solve_warm(&stepped, &s, &cold).unwrap();
     eprintln!("from the warm start again: {:?}", again.attempts);
     assert_eq!(again.result.status, "converged");
@@ -276,7 +276,7 @@ fn a_warm_re_solve_reuses_its_exact_hessian_and_ends_where_a_fresh_one_every_ite
         let cold = sts.solve(&sc, &s).unwrap();
         let stepped = Scenario { stiffness_factor: sc.stiffness_factor + 0.1, name: "custom".into(), ..sc.clone() };
         let reused = sts.solve_warm(&stepped, &s, &cold).unwrap();
-        sts.set_fresh_warm_hessians(true);
+        sts.set_warm_variants(hipspine::sts::WarmVariants { fresh_hessians: true, ..Default::default() });
         let fresh = sts.solve_warm(&stepped, &s, &cold).unwrap();
         eprintln!("{name}+0.1: reused {} iterations, {} Hessians; fresh {} and {}", reused.result.iterations, reused.hessian_evaluations(), fresh.result.iterations, fresh.hessian_evaluations());
         assert_eq!(reused.result.status, "converged", "{name}");

@@ -682,19 +682,9 @@ impl ActivitySolver {
         Ok(ActivitySolver { activity, task: task.clone(), sts, start })
     }
 
-    /// As [`SitToStand::set_fresh_warm_hessians`].
-    pub fn set_fresh_warm_hessians(&mut self, fresh: bool) {
-        self.sts.set_fresh_warm_hessians(fresh);
-    }
-
-    /// As [`SitToStand::set_no_warm_filter_reset`].
-    pub fn set_no_warm_filter_reset(&mut self, off: bool) {
-        self.sts.set_no_warm_filter_reset(off);
-    }
-
-    /// As [`SitToStand::set_fallback_from_warm_start`].
-    pub fn set_fallback_from_warm_start(&mut self, again: bool) {
-        self.sts.set_fallback_from_warm_start(again);
+    /// As [`SitToStand::set_warm_variants`].
+    pub fn set_warm_variants(&mut self, warm: crate::sts::WarmVariants) {
+        self.sts.set_warm_variants(warm);
     }
 
     /// Sets (or clears) the progress callback (iteration numbers).

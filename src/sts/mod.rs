@@ -725,6 +725,22 @@ impl SolveAttempt {
 pub type ProblemBuilder = dyn Fn(&Scenario, &StsSettings) -> Result<OcpProblem<StsFunctions>, InputError>;
 
 /// Solves sit-to-stand scenarios; keeps the NLP solver between solves.
+/// Earlier ways of the converged mesh's warm re-solve, kept to be measured side by side with the
+/// planner's (every field `false`, the default): the benchmark, the tests' references and
+/// `examples/warm_filter_reset.rs`, `examples/warm_hessian_reuse.rs`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WarmVariants {
+    /// The exact warm start evaluates its Hessian at every iterate, as before
+    /// [`WARM_HESSIAN_REUSE`].
+    pub fresh_hessians: bool,
+    /// No filter reset (`nlp::SolverOptions::max_filter_resets` = 0), as before it (the paper's
+    /// mesh has none anyway).
+    pub no_filter_reset: bool,
+    /// The exact warm start's fallback starts from the warm start again, as before it could go
+    /// on from where the exact attempt stopped when that reduced the optimality error.
+    pub fallback_from_warm_start: bool,
+}
+
 #[derive(Default)]
 pub struct SitToStand {
     solver: CollocationSolver,
@@ -733,17 +749,8 @@ pub struct SitToStand {
     /// The problem of another motion, solved by the same cold, continuation, polish and warm
     /// strategy (`None`: the sit-to-stand of [`build_problem`]).
     builder: Option<Box<ProblemBuilder>>,
-    /// The exact warm start evaluates its Hessian at every iterate instead of reusing it
-    /// ([`WARM_HESSIAN_REUSE`]): the benchmark's side-by-side and the tests' reference.
-    fresh_warm_hessians: bool,
-    /// Warm re-solves run without the filter reset (`nlp::SolverOptions::max_filter_resets` =
-    /// 0), as before it, on the converged mesh (the paper's has none): the side-by-side of
-    /// `examples/warm_filter_reset.rs`.
-    no_warm_filter_reset: bool,
-    /// The exact warm start's fallback always starts from the warm start again, as before it
-    /// could go on from where the exact attempt stopped: the side-by-side of
-    /// `examples/warm_filter_reset.rs`.
-    fallback_from_warm_start: bool,
+    /// How warm re-solves run where they differ from the planner's (the side-by-sides).
+    warm: WarmVariants,
     /// max(violation, scaled dual infeasibility) at the first and at the last iterate of the last
     /// NLP run, outside restoration (NaN when the run had none; (0, 0) before any run).
     run_errors: (f64, f64),
@@ -900,23 +907,9 @@ impl SitToStand {
         Ok(finish_with(scenario, settings, problem, ocp, attempts))
     }
 
-    /// `true`: warm re-solves on the converged mesh evaluate the exact Hessian at every iterate
-    /// (as before [`WARM_HESSIAN_REUSE`]); `false` (the default) reuse it.
-    pub fn set_fresh_warm_hessians(&mut self, fresh: bool) {
-        self.fresh_warm_hessians = fresh;
-    }
-
-    /// `true`: warm re-solves run without the filter reset (as before it); `false` (the
-    /// default) with the mesh's setting (on for the converged mesh, off for the paper's).
-    pub fn set_no_warm_filter_reset(&mut self, off: bool) {
-        self.no_warm_filter_reset = off;
-    }
-
-    /// `true`: the exact warm start's fallback starts from the warm start again, as before it
-    /// could go on from the exact attempt's last iterate; `false` (the default) goes on from
-    /// there when the exact attempt reduced the optimality error.
-    pub fn set_fallback_from_warm_start(&mut self, again: bool) {
-        self.fallback_from_warm_start = again;
+    /// The warm re-solves' variant from now on ([`WarmVariants::default`]: the planner's).
+    pub fn set_warm_variants(&mut self, warm: WarmVariants) {
+        self.warm = warm;
     }
 
     /// Sets (or clears) the progress callback, called with the iteration number of each solve.
@@ -992,7 +985,7 @@ impl SitToStand {
         let mut problem = self.build(scenario, settings)?;
         // (the filter reset is in the mesh's options, `sts_nlp_options`; off here only for the
         // side by side of examples/warm_filter_reset.rs)
-        if self.no_warm_filter_reset {
+        if self.warm.no_filter_reset {
             problem.options.nlp.max_filter_resets = 0;
         }
         let same_structure = previous.problem.functions.fused_joints == problem.functions.fused_joints
@@ -1008,7 +1001,7 @@ impl SitToStand {
             let mut exact = problem.clone();
             exact.options.hessian = HessianMode::ExactTape;
             exact.options.nlp.max_iterations = EXACT_WARM_START_ITERATIONS.min(limit);
-            exact.options.nlp.hessian_reuse = if self.fresh_warm_hessians { 1 } else { WARM_HESSIAN_REUSE };
+            exact.options.nlp.hessian_reuse = if self.warm.fresh_hessians { 1 } else { WARM_HESSIAN_REUSE };
             let first = self.run(&exact, Some(&previous.ocp))?;
             if first.status == SolverStatus::Solved || first.iterations >= limit {
                 problem = exact;
@@ -1017,7 +1010,7 @@ impl SitToStand {
             } else {
                 problem.options.nlp.max_iterations = limit - first.iterations;
                 let (start_error, end_error) = self.run_errors;
-                let onward = !self.fallback_from_warm_start && first.status == SolverStatus::MaxIterations && end_error < start_error;
+                let onward = !self.warm.fallback_from_warm_start && first.status == SolverStatus::MaxIterations && end_error < start_error;
                 let mut second = self.run(&problem, Some(if onward { &first } else { &previous.ocp }))?;
                 // each attempt its own iterations; the solution counts both
                 let kind = if onward { "warm from the exact attempt" } else { "warm" };
