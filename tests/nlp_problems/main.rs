@@ -606,3 +606,33 @@ fn a_reused_hessian_still_solves_the_restoration_starts_and_reports_the_infeasib
     assert_eq!(s.status, SolverStatus::Infeasible, "{:#?}", s.log);
     assert!(resto > 0);
 }
+
+#[test]
+fn with_hessian_reuse_hs020_from_x0_minus_3_ends_at_a_local_minimiser_of_the_violation() {
+    // HS020 from x₀ − 3 = (−5, −2): with a Hessian at every iterate the restoration phase
+    // returns and the solve reaches the local minimum (−½, √3/2) (`a_restoration_phase_that_succeeds`).
+    // With the Hessian reused for 3 iterations the path differs from iteration 2 on and the second
+    // restoration ends at (−½, −√3/2): in x₂ < 0 no point is feasible (x₁² + x₂ ≥ 0 needs
+    // x₂ ≥ −¼ and x₁² + x₂² ≥ 1 needs |x₂| ≥ √3/2 for |x₁| ≤ ½), and there the ℓ₁ violation is
+    // locally least. `Infeasible` is then the local verdict it is for Ipopt: not a wrong answer,
+    // another basin (docs/solver.md, "Hessian reuse in the warm re-solve").
+    let mut hs = find("HS020");
+    hs.x0 = hs.x0.iter().map(|v| v - 3.0).collect();
+    let (every, _) = solve_with(&Dense::new(&hs), SolverOptions::default());
+    check(&hs, &every, 1.0).unwrap();
+    let (reused, resto) = solve_with(&Dense::new(&hs), SolverOptions { hessian_reuse: 3, ..Default::default() });
+    eprintln!("HS020 from x₀ − 3, Hessian reused for 3 iterations: {:?} after {} iterations ({resto} in restoration) at {:?}", reused.status, reused.iterations, reused.x);
+    assert_eq!(reused.status, SolverStatus::Infeasible);
+    let s3 = 3f64.sqrt();
+    assert!((reused.x[0] + 0.5).abs() < 1e-6 && (reused.x[1] + s3 / 2.0).abs() < 1e-6, "{:?}", reused.x);
+    // the ℓ₁ violation of the three g ≥ 0 rows, at the end point and around it within x₁'s bounds
+    let l1 = |x1: f64, x2: f64| [x2 + x1 * x1, x1 + x2 * x2, x1 * x1 + x2 * x2 - 1.0].iter().map(|g| (-g).max(0.0)).sum::<f64>();
+    let at = l1(-0.5, -s3 / 2.0);
+    assert!(at > 0.6, "{at}");
+    for i in 0..=4 {
+        for j in -4..=4 {
+            let (x1, x2) = (-0.5 + 1e-3 * i as f64, -s3 / 2.0 + 1e-3 * j as f64);
+            assert!(l1(x1, x2) >= at - 1e-12, "({x1}, {x2}): {} < {at}", l1(x1, x2));
+        }
+    }
+}
