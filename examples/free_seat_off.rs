@@ -63,7 +63,11 @@ fn main() {
         let mut eval = |tau: f64, solved: &mut Vec<(f64, StsSolution)>| -> f64 {
             let near = solved.iter().min_by(|x, y| (x.0 - tau).abs().partial_cmp(&(y.0 - tau).abs()).expect("finite")).expect("one").1.clone();
             let s = sts.solve_warm(&sc, &settings(tau), &near).expect("valid");
-            let j = if s.result.status.is_converged() { s.result.objective } else { f64::INFINITY };
+            if !s.result.status.is_converged() {
+                // not a start for the next solve, nor a candidate for the optimum
+                return f64::INFINITY;
+            }
+            let j = s.result.objective;
             solved.push((tau, s));
             j
         };

@@ -187,9 +187,11 @@ const COSINE_MARGIN: f64 = 1e-9;
 /// Per orientation the minimum over the samples of `limit − ∠(neck, axis)` and its first sample,
 /// and per sample the minimum over the orientations: the same values and indices, bit for bit,
 /// as evaluating the angle at every pair, which was 80–90 % of a page's union of activities
-/// (`hipspine bench`, "scan"). Cosines are cheap (a dot product of normalised copies); the angle
-/// (`angle_between`: atan2 of the cross product's norm and the dot) is evaluated only for the
-/// pairs within [`COSINE_MARGIN`] of a least cosine, typically one or two per orientation.
+/// (perf of `activity::view::union_view` in a scratch program; `hipspine bench` times the
+/// scans, "Lewinnek scan 21×21" and "minimum-AID map over the motion"). Cosines are cheap (a
+/// dot product of normalised copies); the angle (`angle_between`: atan2 of the cross product's
+/// norm and the dot) is evaluated only for the pairs within [`COSINE_MARGIN`] of a least
+/// cosine, typically one or two per orientation.
 fn minima(limit: f64, necks: &[Vector3<f64>], axes: &[Vector3<f64>]) -> (Vec<f64>, Vec<usize>, Vec<f64>) {
     let unit = |v: &Vector3<f64>| v / v.norm();
     let e: Vec<Vector3<f64>> = necks.iter().map(unit).collect();
@@ -269,8 +271,11 @@ mod tests {
             (0..150).map(|k| deg(-20.0 + 145.0 * (std::f64::consts::PI * k as f64 / 149.0).sin())).collect(),
             // a plateau: exact ties over many samples (the first one must be kept)
             (0..60).map(|k| deg(if (20..40).contains(&k) { 118.0 } else { 90.0 + k as f64 * 0.1 })).collect(),
-            // samples a hair apart (near-ties in the angle)
+            // samples 1e-10° apart (far above rounding: the cosine order is the angle order)
             (0..80).map(|k| deg(110.0 + 1e-10 * k as f64)).collect(),
+            // samples 3 ulps apart: near-ties where rounding can order the cosines and the
+            // angles differently (a margin of 0 gets minima or first instants wrong here)
+            (0..60).map(|k| f64::from_bits(95f64.to_radians().to_bits() + 3 * k)).collect(),
             // one sample
             vec![deg(95.0)],
         ];

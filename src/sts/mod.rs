@@ -724,7 +724,6 @@ impl SolveAttempt {
 /// sit-to-stand; another motion of the same model (`crate::activity`) brings its own.
 pub type ProblemBuilder = dyn Fn(&Scenario, &StsSettings) -> Result<OcpProblem<StsFunctions>, InputError>;
 
-/// Solves sit-to-stand scenarios; keeps the NLP solver between solves.
 /// Earlier ways of the converged mesh's warm re-solve, kept to be measured side by side with the
 /// planner's (every field `false`, the default): the benchmark, the tests' references and
 /// `examples/warm_filter_reset.rs`, `examples/warm_hessian_reuse.rs`.
@@ -741,6 +740,7 @@ pub struct WarmVariants {
     pub fallback_from_warm_start: bool,
 }
 
+/// Solves sit-to-stand scenarios; keeps the NLP solver between solves.
 #[derive(Default)]
 pub struct SitToStand {
     solver: CollocationSolver,
