@@ -170,3 +170,23 @@ fn a_plan_request_takes_the_radiographs_and_refuses_a_conflicting_triple_by_name
     assert_eq!(e.field, "pi_deg");
     assert!(e.message.contains("pt_standing_deg") && e.message.contains("ss_standing_deg"), "{e}");
 }
+
+#[test]
+fn a_patient_whose_cold_solve_does_not_converge_gets_one_answer_from_every_command() {
+    // Patient p0083 of `python3 scripts/generate_patients.py 1000 14` (fitted stiffness factor
+    // 0.757): the cold solve and its grid neighbours end unconverged, and the same patient's
+    // normal spine, solved and continued to this spine, converges. Until 2026-12-24 only the
+    // activities' solver (`simulate`) took that continuation; `optimize-cup`, `batch` and the
+    // page reported this patient "stalled". Now `SitToStand::solve` takes it for every command.
+    let radiographs = ["--pi", "35.6", "--pt-standing", "14.5", "--ss-standing", "21.2", "--ll-standing", "41.8", "--pt-sitting", "44.3", "--ss-sitting", "-8.7", "--ll-sitting", "18.9", "--json"];
+    let run = |command: &str| -> serde_json::Value {
+        let out = hipspine(&[&[command][..], &radiographs[..]].concat());
+        assert!(out.status.success(), "{command}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let (sim, cup) = (run("simulate"), run("optimize-cup"));
+    eprintln!("simulate: {} after {} iterations, peak {}; optimize-cup: {} after {}, peak {}", sim["status"], sim["iterations"], sim["peak_hip_flexion_deg"], cup["status"], cup["iterations"], cup["peak_hip_flexion_deg"]);
+    assert_eq!((sim["status"].as_str(), cup["status"].as_str()), (Some("converged"), Some("converged")));
+    assert_eq!(sim["iterations"], cup["iterations"]);
+    assert_eq!(sim["peak_hip_flexion_deg"], cup["peak_hip_flexion_deg"]);
+}

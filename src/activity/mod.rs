@@ -767,49 +767,7 @@ impl ActivitySolver {
     fn solve_strategy(&mut self, scenario: &Scenario, settings: &StsSettings) -> Result<ActivitySolution, InputError> {
         let (sc, st) = (self.task.scenario_for(self.activity, scenario), self.task.settings_for(self.activity, settings));
         let sol = self.sts.solve(&sc, &st)?;
-        let normal = Scenario { stiffness_factor: 1.0, fused_levels: Vec::new(), name: "normal".into(), ..sc.clone() };
-        if sol.result.status.is_converged() {
-            return Ok(self.wrap(sol));
-        }
-        // a grid finer than the default: the same spine solved cold on the default grid, then this
-        // grid warm-started from it (continuation in the grid; measured: the low chair of fusion
-        // S1-L5 stalled cold on 50 segments, docs/activities.md)
-        let coarse_segments = crate::sts::scenario::DEFAULT_SEGMENTS;
-        if sc.segments > coarse_segments {
-            let coarse = self.sts.solve(&Scenario { segments: coarse_segments, ..sc.clone() }, &st)?;
-            if coarse.result.status.is_converged() {
-                let mut fine = self.sts.solve_warm(&sc, &st, &coarse)?;
-                if fine.result.status.is_converged() {
-                    let mut attempts = sol.attempts.clone();
-                    attempts.extend(coarse.attempts.iter().map(|a| crate::sts::SolveAttempt { kind: "default-grid anchor", ..a.clone() }));
-                    attempts.extend(fine.attempts.iter().map(|a| crate::sts::SolveAttempt { kind: "grid continuation", ..a.clone() }));
-                    fine.result.iterations += sol.result.iterations + coarse.result.iterations;
-                    fine.attempts = attempts;
-                    return Ok(self.wrap(fine));
-                }
-            }
-        }
-        if sc.stiffness_factor == 1.0 && sc.fused_levels.is_empty() {
-            return Ok(self.wrap(sol));
-        }
-        let anchor = self.sts.solve(&normal, &st)?;
-        if !anchor.result.status.is_converged() {
-            return Ok(self.wrap(sol));
-        }
-        let mut warm = self.sts.solve_warm(&sc, &st, &anchor)?;
-        let mut attempts = sol.attempts.clone();
-        attempts.extend(anchor.attempts.iter().map(|a| crate::sts::SolveAttempt { kind: "normal-spine anchor", ..a.clone() }));
-        attempts.extend(warm.attempts.iter().map(|a| crate::sts::SolveAttempt { kind: "spine continuation", ..a.clone() }));
-        let spent = sol.result.iterations + anchor.result.iterations + warm.result.iterations;
-        if !warm.result.status.is_converged() {
-            let mut sol = sol;
-            sol.result.iterations = spent;
-            sol.attempts = attempts;
-            return Ok(self.wrap(sol));
-        }
-        warm.result.iterations = spent;
-        warm.attempts = attempts;
-        Ok(self.wrap(warm))
+        Ok(self.wrap(sol))
     }
 
     /// Warm solve from a neighbouring solution of the same activity.

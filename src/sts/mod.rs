@@ -795,7 +795,64 @@ impl SitToStand {
     /// polish; [`StsSettings::cold_nlp_tolerance`]), its first attempt capped at
     /// [`CONVERGED_COLD_ATTEMPT_ITERATIONS`], and a first attempt that ends unconverged is
     /// restarted primal–dual with the adaptive barrier update before any neighbouring grid.
+    ///
+    /// If all that leaves the scenario unconverged, two continuations follow, each counted in the
+    /// iterations and listed in the attempts: on a grid finer than the default, the same spine
+    /// solved on the default grid ("default-grid anchor") and this grid warm-started from it
+    /// ("grid continuation"); then, for a stiff or fused spine, the same patient's normal spine
+    /// solved ("normal-spine anchor") and this spine warm-started from it ("spine
+    /// continuation"). Every command and the page solve through here, so they give the same
+    /// answer for the same inputs (these steps were the activities' own until 2026-12-24, when
+    /// `optimize-cup` stalled on patients that `simulate` solved: docs/sit-to-stand.md,
+    /// "Continuations").
     pub fn solve(&mut self, scenario: &Scenario, settings: &StsSettings) -> Result<StsSolution, InputError> {
+        let sol = self.solve_alone(scenario, settings)?;
+        if sol.result.status.is_converged() {
+            return Ok(sol);
+        }
+        // a grid finer than the default: continuation in the grid (measured: the low chair of
+        // fusion S1-L5 stalled cold on 50 segments, docs/activities.md)
+        if scenario.segments > scenario::DEFAULT_SEGMENTS {
+            let coarse = self.solve_alone(&Scenario { segments: scenario::DEFAULT_SEGMENTS, ..scenario.clone() }, settings)?;
+            if coarse.result.status.is_converged() {
+                let mut fine = self.solve_warm(scenario, settings, &coarse)?;
+                if fine.result.status.is_converged() {
+                    let mut attempts = sol.attempts.clone();
+                    attempts.extend(coarse.attempts.iter().map(|a| SolveAttempt { kind: "default-grid anchor", ..a.clone() }));
+                    attempts.extend(fine.attempts.iter().map(|a| SolveAttempt { kind: "grid continuation", ..a.clone() }));
+                    fine.result.iterations += sol.result.iterations + coarse.result.iterations;
+                    fine.attempts = attempts;
+                    return Ok(fine);
+                }
+            }
+        }
+        if scenario.stiffness_factor == 1.0 && scenario.fused_levels.is_empty() {
+            return Ok(sol);
+        }
+        // continuation in the spine, from the same patient's normal spine
+        let normal = Scenario { stiffness_factor: 1.0, fused_levels: Vec::new(), name: "normal".into(), ..scenario.clone() };
+        let anchor = self.solve_alone(&normal, settings)?;
+        if !anchor.result.status.is_converged() {
+            return Ok(sol);
+        }
+        let mut warm = self.solve_warm(scenario, settings, &anchor)?;
+        let mut attempts = sol.attempts.clone();
+        attempts.extend(anchor.attempts.iter().map(|a| SolveAttempt { kind: "normal-spine anchor", ..a.clone() }));
+        attempts.extend(warm.attempts.iter().map(|a| SolveAttempt { kind: "spine continuation", ..a.clone() }));
+        let spent = sol.result.iterations + anchor.result.iterations + warm.result.iterations;
+        if !warm.result.status.is_converged() {
+            let mut sol = sol;
+            sol.result.iterations = spent;
+            sol.attempts = attempts;
+            return Ok(sol);
+        }
+        warm.result.iterations = spent;
+        warm.attempts = attempts;
+        Ok(warm)
+    }
+
+    /// [`Self::solve`] without its two continuations: the cold phase and the polish.
+    fn solve_alone(&mut self, scenario: &Scenario, settings: &StsSettings) -> Result<StsSolution, InputError> {
         let cold_tolerance = settings.cold_nlp_tolerance();
         let cold = self.solve_cold_phase(scenario, settings, cold_tolerance)?;
         let spent = cold.result.iterations;
