@@ -720,6 +720,25 @@ impl SolveAttempt {
     }
 }
 
+/// The attempts and iterations of a solve that did not converge (`first`) followed by two
+/// steps of a continuation, each step's attempts relabelled with its kind.
+fn continued(first: &StsSolution, steps: [(&StsSolution, &'static str); 2]) -> (Vec<SolveAttempt>, usize) {
+    let mut attempts = first.attempts.clone();
+    let mut iterations = first.result.iterations;
+    for (step, kind) in steps {
+        attempts.extend(step.attempts.iter().map(|a| SolveAttempt { kind, ..a.clone() }));
+        iterations += step.result.iterations;
+    }
+    (attempts, iterations)
+}
+
+/// `solution` reporting the attempts and iterations of [`continued`].
+fn with_history(mut solution: StsSolution, (attempts, iterations): (Vec<SolveAttempt>, usize)) -> StsSolution {
+    solution.attempts = attempts;
+    solution.result.iterations = iterations;
+    solution
+}
+
 /// Builds the optimal-control problem of a scenario with its settings: [`build_problem`] for the
 /// sit-to-stand; another motion of the same model (`crate::activity`) brings its own.
 pub type ProblemBuilder = dyn Fn(&Scenario, &StsSettings) -> Result<OcpProblem<StsFunctions>, InputError>;
@@ -796,8 +815,9 @@ impl SitToStand {
     /// [`CONVERGED_COLD_ATTEMPT_ITERATIONS`], and a first attempt that ends unconverged is
     /// restarted primal–dual with the adaptive barrier update before any neighbouring grid.
     ///
-    /// If all that leaves the scenario unconverged, two continuations follow, each counted in the
-    /// iterations and listed in the attempts: on a grid finer than the default, the same spine
+    /// If all that leaves the scenario unconverged, two continuations follow (listed in the
+    /// attempts and counted in the iterations: the grid's when it converges, the spine's whenever
+    /// its anchor does; a failed grid continuation is not counted): on a grid finer than the default, the same spine
     /// solved on the default grid ("default-grid anchor") and this grid warm-started from it
     /// ("grid continuation"); then, for a stiff or fused spine, the same patient's normal spine
     /// solved ("normal-spine anchor") and this spine warm-started from it ("spine
@@ -812,17 +832,14 @@ impl SitToStand {
         }
         // a grid finer than the default: continuation in the grid (measured: the low chair of
         // fusion S1-L5 stalled cold on 50 segments, docs/activities.md)
-        if scenario.segments > scenario::DEFAULT_SEGMENTS {
-            let coarse = self.solve_alone(&Scenario { segments: scenario::DEFAULT_SEGMENTS, ..scenario.clone() }, settings)?;
+        let default_segments = scenario::DEFAULT_SEGMENTS;
+        if scenario.segments > default_segments {
+            let coarse = self.solve_alone(&Scenario { segments: default_segments, ..scenario.clone() }, settings)?;
             if coarse.result.status.is_converged() {
-                let mut fine = self.solve_warm(scenario, settings, &coarse)?;
+                let fine = self.solve_warm(scenario, settings, &coarse)?;
                 if fine.result.status.is_converged() {
-                    let mut attempts = sol.attempts.clone();
-                    attempts.extend(coarse.attempts.iter().map(|a| SolveAttempt { kind: "default-grid anchor", ..a.clone() }));
-                    attempts.extend(fine.attempts.iter().map(|a| SolveAttempt { kind: "grid continuation", ..a.clone() }));
-                    fine.result.iterations += sol.result.iterations + coarse.result.iterations;
-                    fine.attempts = attempts;
-                    return Ok(fine);
+                    let history = continued(&sol, [(&coarse, "default-grid anchor"), (&fine, "grid continuation")]);
+                    return Ok(with_history(fine, history));
                 }
             }
         }
@@ -835,20 +852,10 @@ impl SitToStand {
         if !anchor.result.status.is_converged() {
             return Ok(sol);
         }
-        let mut warm = self.solve_warm(scenario, settings, &anchor)?;
-        let mut attempts = sol.attempts.clone();
-        attempts.extend(anchor.attempts.iter().map(|a| SolveAttempt { kind: "normal-spine anchor", ..a.clone() }));
-        attempts.extend(warm.attempts.iter().map(|a| SolveAttempt { kind: "spine continuation", ..a.clone() }));
-        let spent = sol.result.iterations + anchor.result.iterations + warm.result.iterations;
-        if !warm.result.status.is_converged() {
-            let mut sol = sol;
-            sol.result.iterations = spent;
-            sol.attempts = attempts;
-            return Ok(sol);
-        }
-        warm.result.iterations = spent;
-        warm.attempts = attempts;
-        Ok(warm)
+        let warm = self.solve_warm(scenario, settings, &anchor)?;
+        let history = continued(&sol, [(&anchor, "normal-spine anchor"), (&warm, "spine continuation")]);
+        // the continued motion if it converged, else the first solve's, with the whole history
+        Ok(with_history(if warm.result.status.is_converged() { warm } else { sol }, history))
     }
 
     /// [`Self::solve`] without its two continuations: the cold phase and the polish.
