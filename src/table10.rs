@@ -63,6 +63,9 @@ pub struct Table10Row {
     pub peak_hip_flexion_deg: f64,
     pub delta_ss_deg: f64,
     pub delta_ll_deg: f64,
+    /// The largest peak torque of the motion as a share of its joint's strength
+    /// (`StsResult::peak_strength`; a motion at or above `sts::STRAIN_SHARE` is strained).
+    pub peak_strength_share: f64,
 }
 
 /// A finding of the paper, checked on our table.
@@ -185,6 +188,7 @@ pub fn table10_row(solution: &StsSolution, implant: &Implant, paper: &PaperRow) 
         min_aid_difference_deg: aid - paper.min_aid_deg,
         category: category.label_with_sacrum(),
         peak_hip_flexion_deg: r.peak_hip_flexion_deg,
+        peak_strength_share: r.peak_strength().1,
         delta_ss_deg: r.delta_ss_deg,
         delta_ll_deg: r.delta_ll_deg,
     })

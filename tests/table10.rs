@@ -165,3 +165,15 @@ fn the_normal_optimum_lies_within_23_plus_minus_3() {
     assert!(finding("the normal spine's optimum").holds);
 }
 
+
+#[test]
+fn no_table10_spine_is_strained_on_either_mesh() {
+    // every spine rises with about a third of its strongest-loaded joint's strength, well below
+    // `STRAIN_SHARE` (docs/sit-to-stand.md, "Strained motions")
+    for t in [table(), converged_table()] {
+        for row in &t.rows {
+            assert!((0.3..0.4).contains(&row.peak_strength_share), "{} on {:?}: {}", row.scenario, row.mesh, row.peak_strength_share);
+            assert!(row.peak_strength_share < hipspine::sts::STRAIN_SHARE);
+        }
+    }
+}

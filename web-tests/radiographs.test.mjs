@@ -142,3 +142,31 @@ test('the URL fragment round-trips the radiographs', async () => {
     assert.deepEqual(t.consoleErrors, []);
   } finally { await t.close(); }
 });
+
+// Patient p0023 of `python3 scripts/generate_patients.py 1000 14`: a rise that needs the knee's
+// full strength (tests/radiographs.rs plans the same patient natively). Opened from a link, so
+// its first solve is the cold one every command gives.
+const P0023 = { pi_deg: 39.5, pt_standing_deg: 21.6, ss_standing_deg: 18, ll_standing_deg: 42.4, pt_sitting_deg: 55.5, ss_sitting_deg: -15.9, ll_sitting_deg: 14.6 };
+
+test('a strained motion is said in red in the motion fact, and an unstrained one is not', async () => {
+  const hash = '#' + new URLSearchParams(Object.entries(P0023).map(([k, v]) => [k, String(v)])).toString();
+  const s = await openPage(browser, { hash });
+  try {
+    await waitResponses(s.page, 1);
+    const v = (await state(s.page)).view;
+    assert.equal(v.simulation.converged, true, v.simulation.status);
+    assert.equal(v.simulation.strained_joints[0][0], 'knee');
+    const fact = await s.page.$eval('#fact-motion', (el) => [el.textContent, el.className]);
+    assert.ok(fact[0].includes('Strained motion (peak torque as a share of strength: knee'), fact[0]);
+    assert.equal(fact[1], 'bad');
+    assert.deepEqual(s.consoleErrors, []);
+  } finally { await s.close(); }
+  const t = await openPage(browser);
+  try {
+    await waitResponses(t.page, 1);
+    assert.deepEqual((await state(t.page)).view.simulation.strained_joints, []);
+    const fact = await t.page.$eval('#fact-motion', (el) => [el.textContent, el.className]);
+    assert.ok(!fact[0].includes('Strained'), fact[0]);
+    assert.equal(fact[1], '');
+  } finally { await t.close(); }
+});

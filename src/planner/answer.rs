@@ -64,6 +64,19 @@ fn range((lo, hi): (f64, f64)) -> String {
     format!("{lo}–{hi}")
 }
 
+/// What a strained motion (`sts::STRAIN_SHARE`) means for the plan, from its strained joints
+/// (`None` when there are none): the page's motion fact and the CLI's summaries say the same.
+pub fn strained_sentence(strained: &[(String, f64)]) -> Option<String> {
+    if strained.is_empty() {
+        return None;
+    }
+    let joints: Vec<String> = strained.iter().map(|(j, s)| format!("{j} {:.0} %", 100.0 * s)).collect();
+    Some(format!(
+        "Strained motion (peak torque as a share of strength: {}; an unstrained motion of the model needs about a third). The model moves at the edge of what it can do; there, motions of very different effort are each locally optimal, and inputs that differ in the seventh digit can move the plan by degrees. Read this plan as one of several (docs/sit-to-stand.md, \"Strained motions\").",
+        joints.join(", ")
+    ))
+}
+
 /// Fig. 14's codes in words.
 pub fn describe_category(cat: &PatientCategory, stiff_delta_ss_deg: f64) -> String {
     let mut parts = Vec::new();
@@ -224,12 +237,13 @@ pub fn answer_text(
     facts.push(Fact {
         id: "motion",
         text: format!(
-            "Motion: peak hip flexion {}°, ΔSS {}°, ΔLL {}° (standing − sitting).",
+            "Motion: peak hip flexion {}°, ΔSS {}°, ΔLL {}° (standing − sitting).{}",
             fmt(sim.peak_hip_flexion_deg, 1),
             fmt(sim.delta_ss_deg, 1),
-            fmt(sim.delta_ll_deg, 1)
+            fmt(sim.delta_ll_deg, 1),
+            strained_sentence(&sim.strained_joints).map(|t| format!(" {t}")).unwrap_or_default()
         ),
-        bad: false,
+        bad: !sim.strained_joints.is_empty(),
     });
     let took = if sim.reused_motion {
         "the motion reused from the last solve (only the cup inputs changed)".to_string()

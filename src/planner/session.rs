@@ -37,6 +37,9 @@ pub struct SimulationView {
     pub delta_ss_deg: f64,
     pub delta_ll_deg: f64,
     pub peak_hip_flexion_deg: f64,
+    /// The joints whose peak torque reaches `sts::STRAIN_SHARE` of their strength, with
+    /// that share (`StsResult::strained_joints`; empty for most motions).
+    pub strained_joints: Vec<(String, f64)>,
 }
 
 /// The stick figure: a template (bones, ground, chair) and the point positions at every sample.
@@ -353,6 +356,7 @@ impl PlannerSession {
             delta_ss_deg: result.delta_ss_deg,
             delta_ll_deg: result.delta_ll_deg,
             peak_hip_flexion_deg: result.peak_hip_flexion_deg,
+            strained_joints: result.strained_joints(),
         };
         let recommended = crate::implant::CupOrientation::from_degrees(cup.recommended.inclination_deg, cup.recommended.anteversion_deg);
         let answer = super::answer::answer_text(request, &super::schema::InputSchema::current(), &simulation, &cup, &category);

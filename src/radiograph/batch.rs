@@ -53,7 +53,7 @@ pub fn input_columns() -> Vec<&'static str> {
 }
 
 /// The output columns.
-pub const OUTPUT_COLUMNS: [&str; 27] = [
+pub const OUTPUT_COLUMNS: [&str; 30] = [
     "row",
     "id",
     "error",
@@ -81,6 +81,9 @@ pub const OUTPUT_COLUMNS: [&str; 27] = [
     "status",
     "nlp_tolerance",
     "iterations",
+    "peak_strength_joint",
+    "peak_strength_share",
+    "strained",
 ];
 
 /// One patient as read from the CSV.
@@ -214,6 +217,13 @@ fn percent(v: f64) -> String {
     f((v * 1e9).round() / 1e9)
 }
 
+/// The last three cells: the joint with the largest peak torque as a share of its strength,
+/// that share, and whether the motion is strained (`sts::STRAIN_SHARE`).
+fn strain_cells(r: &crate::sts::StsResult) -> [String; 3] {
+    let (joint, share) = r.peak_strength();
+    [joint, f(share), r.is_strained().to_string()]
+}
+
 /// The plan of one fitted patient from its solved motion.
 fn finish_row(row: &PatientRow, prepared: &Prepared, solution: &StsSolution) -> Result<Vec<String>, InputError> {
     let fit = &prepared.fit;
@@ -253,7 +263,10 @@ fn finish_row(row: &PatientRow, prepared: &Prepared, solution: &StsSolution) -> 
         r.status.to_string(),
         r.nlp_tolerance.map(|t| format!("{t:e}")).unwrap_or_default(),
         r.iterations.to_string(),
-    ])
+    ]
+    .into_iter()
+    .chain(strain_cells(r))
+    .collect())
 }
 
 /// Options of [`run_batch`].

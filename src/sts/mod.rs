@@ -44,6 +44,13 @@ const SPEED_BOUND: f64 = 15.0;
 const ACCELERATION_BOUND: f64 = 300.0;
 const JERK_BOUND: f64 = 1.0e4;
 
+/// A motion is *strained* when a joint's peak active torque reaches this share of its strength
+/// (`StsSettings::joint_strength_nm`, the bound |uᵢ| ≤ uᵢmax of Eq. 9). A detection threshold, not
+/// a modelling value (no published one was found): it sits in the gap between the two groups the
+/// planned motions of a generated cohort fall into (docs/sit-to-stand.md, "Strained motions"), and
+/// the sensitivity to it is given there.
+pub const STRAIN_SHARE: f64 = 0.5;
+
 /// Iteration cap of a first cold attempt before [`SitToStand::solve`] falls back to grid
 /// continuation. Converged cold solves of the eight scenarios take 23–60 iterations on 15–40
 /// segments (one 176).
@@ -603,6 +610,10 @@ pub struct StsResult {
     pub joint_velocities_deg_s: BTreeMap<String, Vec<f64>>,
     /// Active (muscle) torques u = ID − passive − Qseat (N·m).
     pub joint_torques_nm: BTreeMap<String, Vec<f64>>,
+    /// Per joint name: the peak |active torque| over the motion as a share of the joint's
+    /// strength (1: the strength bound is reached). See [`StsResult::strained_joints`].
+    #[serde(default)]
+    pub peak_strength_share: BTreeMap<String, f64>,
     /// Pelvic tilt (deg, posterior positive).
     pub pelvic_tilt_deg: Vec<f64>,
     /// Lumbar lordosis (deg): angle between the S1 endplate and the lower endplate of T12.
@@ -639,6 +650,30 @@ impl StsResult {
             self.hip_flexion_deg.iter().map(|d| d.to_radians()).collect(),
             self.pelvic_tilt_deg.iter().map(|d| d.to_radians()).collect(),
         )
+    }
+
+    /// The joint with the largest peak torque as a share of its strength, and that share
+    /// ([`StsResult::peak_strength_share`]; the first joint by name among equals; ("", 0) for a
+    /// result without torques).
+    pub fn peak_strength(&self) -> (String, f64) {
+        self.peak_strength_share
+            .iter()
+            .fold((String::new(), 0.0), |best, (j, s)| if *s > best.1 { (j.clone(), *s) } else { best })
+    }
+
+    /// Whether a joint's peak torque reaches [`STRAIN_SHARE`] of its strength.
+    pub fn is_strained(&self) -> bool {
+        self.peak_strength().1 >= STRAIN_SHARE
+    }
+
+    /// The joints whose peak torque reaches [`STRAIN_SHARE`] of their strength, with that share,
+    /// largest first (empty for the eight Table 10 spines: docs/sit-to-stand.md, "Strained
+    /// motions").
+    pub fn strained_joints(&self) -> Vec<(String, f64)> {
+        let mut strained: Vec<(String, f64)> =
+            self.peak_strength_share.iter().filter(|(_, s)| **s >= STRAIN_SHARE).map(|(j, s)| (j.clone(), *s)).collect();
+        strained.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+        strained
     }
 
     /// Mean pelvic tilt over 30–50 % of the motion (deg).
@@ -1151,6 +1186,7 @@ fn finish(scenario: &Scenario, settings: &StsSettings, problem: OcpProblem<StsFu
         joint_angles_deg: BTreeMap::new(),
         joint_velocities_deg_s: BTreeMap::new(),
         joint_torques_nm: BTreeMap::new(),
+        peak_strength_share: BTreeMap::new(),
         pelvic_tilt_deg: Vec::with_capacity(np),
         lumbar_lordosis_deg: Vec::with_capacity(np),
         hip_flexion_deg: Vec::with_capacity(np),
@@ -1196,6 +1232,8 @@ fn finish(scenario: &Scenario, settings: &StsSettings, problem: OcpProblem<StsFu
     for i in 0..N {
         r.joint_angles_deg.insert(JOINT_NAMES[i].into(), std::mem::take(&mut angles[i]));
         r.joint_velocities_deg_s.insert(JOINT_NAMES[i].into(), std::mem::take(&mut speeds[i]));
+        let peak = torques[i].iter().fold(0.0f64, |m, u| m.max(u.abs()));
+        r.peak_strength_share.insert(JOINT_NAMES[i].into(), peak * f.inv_strength[i]);
         r.joint_torques_nm.insert(JOINT_NAMES[i].into(), std::mem::take(&mut torques[i]));
     }
     StsSolution { attempts: Vec::new(), result: r, ocp, problem }

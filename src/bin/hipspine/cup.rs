@@ -2,6 +2,7 @@
 
 use crate::activity_args::{activities_from_args, task_from_args};
 use crate::args::Args;
+use hipspine::planner::answer::strained_sentence;
 use hipspine::planner::schema::InputSchema;
 use crate::implant_args::{implant_from_args, implant_json, inputs_line};
 use crate::placement_args::placement_from_args;
@@ -172,6 +173,8 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "category": category.label_with_sacrum(),
             "delta_ss_deg": r.delta_ss_deg, "peak_hip_flexion_deg": r.peak_hip_flexion_deg,
+            "peak_strength_joint": r.peak_strength().0, "peak_strength_share": r.peak_strength().1,
+            "strained": r.is_strained(), "strained_joints": r.strained_joints(),
         });
         let o = v.as_object_mut().expect("an object");
         o.extend(recommendation_json(&rec, &two, (lo, hi), rec.critical.percent_of_motion, rec.critical.side.name()));
@@ -209,6 +212,9 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
     let at = format!(" at {:.0} % of the motion ({} side)", rec.critical.percent_of_motion, rec.critical.side.name());
     print_recommendation("Recommended cup (Eq. 11", (lo, hi), &rec, &at, &[], &two);
     println!("Motion: peak hip flexion {:.1}°, ΔSS {:.1}°, ΔLL {:.1}°", r.peak_hip_flexion_deg, r.delta_ss_deg, r.delta_ll_deg);
+    if let Some(t) = strained_sentence(&r.strained_joints()) {
+        println!("{t}");
+    }
     println!(
         "Functional orientation seated (pelvis {:+.1}° against standing): inclination {:.1}°, anteversion {:.1}°",
         params.pt_sitting_deg - params.pt_standing_deg,

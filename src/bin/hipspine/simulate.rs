@@ -97,6 +97,9 @@ fn summary(a: &ActivityResult) -> String {
     } else {
         s += &format!("{}\n", describe(a));
     }
+    if let Some(t) = hipspine::planner::answer::strained_sentence(&r.strained_joints()) {
+        s += &format!("{t}\n");
+    }
     if !r.fused_angles_deg.is_empty() {
         let a: Vec<String> = r.fused_angles_deg.iter().map(|v| format!("{v:.1}°")).collect();
         s += &format!("fused angles (caudal to cranial): {}\n", a.join(", "));
