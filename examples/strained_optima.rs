@@ -41,7 +41,7 @@ fn main() {
             }
         }
     }
-    println!("patient | k | per solve (k×(1−1e-6), k, k×(1+1e-6)): status, objective, peak torque/strength, anteversion | anteversion spread");
+    println!("patient | k | per solve (k×(1−1e-6), k, k×(1+1e-6); at a bound of k, 1 ± 2e-6 for the step that would leave it): status, objective, peak torque/strength, anteversion | anteversion spread");
     let mut groups = [(0usize, 0usize, 0.0f64), (0, 0, 0.0)]; // (patients, with a spread > 0.1°, largest spread) unstrained, strained
     for (id, scenario, settings) in &patients {
         let mut cells = Vec::new();

@@ -197,3 +197,31 @@ fn the_warm_started_batch_loses_no_row_and_does_not_depend_on_the_threads() {
     }
     assert_eq!(one.iter().filter(|r| r.error.is_some()).count(), 2);
 }
+
+/// The batch's strain columns and count (docs/sit-to-stand.md, "Strained motions"): patient
+/// p0023 of `python3 scripts/generate_patients.py 1000 14`, whose rise needs the knee's full
+/// strength, beside row `a`, which needs about a third of it.
+#[test]
+fn the_batch_marks_a_strained_motion_and_counts_it() {
+    let dir = std::env::temp_dir().join(format!("hipspine-batch-strain-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("patients.csv");
+    let text = "id,pi_deg,pt_standing_deg,ss_standing_deg,ll_standing_deg,pt_sitting_deg,ss_sitting_deg,ll_sitting_deg\np0023,39.5,21.6,18.0,42.4,55.5,-15.9,14.6\na,50,12,,58,30,,44\n";
+    std::fs::write(&input, text).unwrap();
+    let out = hipspine(&["batch".into(), "--input".into(), input.display().to_string()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("0 not converged, 1 strained"), "{stderr}");
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header, OUTPUT_COLUMNS);
+    let at = |name: &str| header.iter().position(|c| *c == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let share = |r: &[&str]| r[at("peak_strength_share")].parse::<f64>().unwrap();
+    assert_eq!((rows[0][at("id")], rows[0][at("strained")], rows[0][at("peak_strength_joint")]), ("p0023", "true", "knee"));
+    assert!(share(&rows[0]) >= hipspine::sts::STRAIN_SHARE, "{}", share(&rows[0]));
+    assert_eq!((rows[1][at("id")], rows[1][at("strained")]), ("a", "false"));
+    assert!((0.3..0.4).contains(&share(&rows[1])), "{}", share(&rows[1]));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -100,6 +100,12 @@ fn simulate_json_without_radiographs_is_todays_with_the_spinopelvic_fields_added
     assert_eq!(o.remove("activity"), Some(serde_json::json!("sit-to-stand")));
     // and which mesh it solved (#17: `--mesh paper|converged`; the default is converged)
     assert_eq!(o.remove("mesh"), Some(serde_json::json!("paper")));
+    // and whether the motion is strained (docs/sit-to-stand.md, "Strained motions"): the
+    // normal spine is not
+    assert_eq!(o.remove("strained"), Some(serde_json::json!(false)));
+    assert_eq!(o.remove("strained_joints"), Some(serde_json::json!([])));
+    assert_eq!(o.remove("peak_strength_joint"), Some(serde_json::json!("knee")));
+    assert!(o.remove("peak_strength_share").unwrap().as_f64().unwrap() < hipspine::sts::STRAIN_SHARE);
     for k in ["seat_contact_percent", "reach_window_percent", "hand_target_m", "reach_margin_m", "reach_shortfall_m"] {
         o.remove(k);
     }
@@ -192,53 +198,52 @@ fn a_patient_whose_cold_solve_does_not_converge_gets_one_answer_from_every_comma
 }
 
 #[test]
-fn a_strained_motion_is_flagged_by_every_command_and_an_unstrained_one_is_not() {
+fn a_strained_motion_is_flagged_by_simulate_optimize_cup_and_the_plan_and_an_unstrained_one_is_not() {
     // Patient p0023 of `python3 scripts/generate_patients.py 1000 14` (fitted stiffness factor
     // 0.705, seated pelvic tilt 55.5°): its rise needs the knee's full strength, and solves whose
-    // inputs differ in the seventh digit land on optima of objective 6.4–14.3 with anteversions
+    // inputs differ in the seventh digit land on solutions of objective 6.4–14.3 with anteversions
     // 17–29° (`cargo run --release --example strained_optima`, docs/sit-to-stand.md, "Strained
-    // motions"). The planner cannot tell which of them the patient would take, and says so.
+    // motions"); the knee is the most loaded joint in each, at 0.70–1.0 of its strength. The
+    // planner cannot tell which of them the patient would take, and says so. (`tests/batch.rs`
+    // checks the batch's columns and count.)
     let p0023 = ["--pi", "39.5", "--pt-standing", "21.6", "--ss-standing", "18.0", "--ll-standing", "42.4", "--pt-sitting", "55.5", "--ss-sitting", "-15.9", "--ll-sitting", "14.6"];
-    let run = |args: &[&str]| -> std::process::Output {
+    let run = |args: &[&str]| -> String {
         let out = hipspine(args);
         assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-        out
+        String::from_utf8(out.stdout).unwrap()
     };
-    let json = |args: &[&str]| -> serde_json::Value { serde_json::from_slice(&run(args).stdout).unwrap() };
+    let json = |args: &[&str]| -> serde_json::Value { serde_json::from_str(&run(args)).unwrap() };
     let strength = hipspine::sts::DEFAULT_JOINT_STRENGTH_NM;
     let joints = hipspine::model::JOINT_NAMES;
-    // the share recomputed from the torques the result prints: max |u| / strength per joint
-    let shares = |sim: &serde_json::Value| -> Vec<(f64, f64)> {
-        joints
-            .iter()
-            .zip(strength)
-            .map(|(j, s)| {
-                let peak = sim["joint_torques_nm"][j].as_array().unwrap().iter().fold(0.0f64, |m, u| m.max(u.as_f64().unwrap().abs()));
-                (sim["peak_strength_share"][j].as_f64().unwrap(), peak / s)
-            })
-            .collect()
-    };
+    let sentence = "Strained motion (peak torque as a share of the joint's strength in the model: knee";
     for (args, strained) in [(&p0023[..], true), (&[][..], false)] {
         let sim = json(&[&["simulate", "--json"][..], args].concat());
         assert_eq!(sim["status"], "converged");
-        for (reported, recomputed) in shares(&sim) {
-            assert!((reported - recomputed).abs() < 1e-12, "{reported} against {recomputed}");
+        // each joint's share against its peak |u| read off the printed torques
+        for (j, s) in joints.iter().zip(strength) {
+            let peak = sim["joint_torques_nm"][j].as_array().unwrap().iter().fold(0.0f64, |m, u| m.max(u.as_f64().unwrap().abs()));
+            let share = sim["peak_strength_shares"][j].as_f64().unwrap();
+            assert!((share - peak / s).abs() < 1e-12, "{j}: {share} against {}", peak / s);
         }
+        assert_eq!(sim["strained"], strained);
+        let text = run(&[&["simulate"][..], args].concat());
+        assert_eq!(text.contains(sentence), strained, "{text}");
+
         let cup = json(&[&["optimize-cup", "--json"][..], args].concat());
         assert_eq!(cup["strained"], strained);
+        assert_eq!(cup["peak_strength_joint"], "knee");
+        assert_eq!(cup["peak_strength_share"], sim["peak_strength_share"]);
         let share = cup["peak_strength_share"].as_f64().unwrap();
         if strained {
-            // the knee at its strength bound, within the NLP tolerance
-            assert_eq!(cup["peak_strength_joint"], "knee");
-            assert!(share > 0.99, "{share}");
+            assert!(share >= hipspine::sts::STRAIN_SHARE, "{share}");
             assert_eq!(cup["strained_joints"][0][0], "knee");
         } else {
             // the normal spine needs about a third of the knee's strength
             assert!((0.3..0.4).contains(&share), "{share}");
             assert_eq!(cup["strained_joints"].as_array().unwrap().len(), 0);
         }
-        let text = String::from_utf8(run(&[&["optimize-cup"][..], args].concat()).stdout).unwrap();
-        assert_eq!(text.contains("Strained motion (peak torque as a share of strength: knee 100 %"), strained, "{text}");
+        let text = run(&[&["optimize-cup"][..], args].concat());
+        assert_eq!(text.contains(sentence), strained, "{text}");
     }
     // the page's plan says the same in its motion fact, marked as a warning
     let mut session = hipspine::planner::PlannerSession::new();
@@ -246,6 +251,6 @@ fn a_strained_motion_is_flagged_by_every_command_and_an_unstrained_one_is_not() 
     request.radiographs = Radiographs { pi_deg: Some(39.5), pt_standing_deg: Some(21.6), ss_standing_deg: Some(18.0), ll_standing_deg: Some(42.4), pt_sitting_deg: Some(55.5), ss_sitting_deg: Some(-15.9), ll_sitting_deg: Some(14.6), ..Default::default() };
     let view = session.plan(&request, &|| 0.0).unwrap();
     let fact = view.answer.facts.iter().find(|f| f.id == "motion").unwrap();
-    assert!(fact.bad && fact.text.contains("Strained motion"), "{fact:?}");
+    assert!(fact.bad && fact.text.contains(sentence), "{fact:?}");
     assert_eq!(view.simulation.strained_joints[0].0, "knee");
 }

@@ -173,7 +173,6 @@ fn no_table10_spine_is_strained_on_either_mesh() {
     for t in [table(), converged_table()] {
         for row in &t.rows {
             assert!((0.3..0.4).contains(&row.peak_strength_share), "{} on {:?}: {}", row.scenario, row.mesh, row.peak_strength_share);
-            assert!(row.peak_strength_share < hipspine::sts::STRAIN_SHARE);
         }
     }
 }

@@ -157,7 +157,7 @@ test('a strained motion is said in red in the motion fact, and an unstrained one
     assert.equal(v.simulation.converged, true, v.simulation.status);
     assert.equal(v.simulation.strained_joints[0][0], 'knee');
     const fact = await s.page.$eval('#fact-motion', (el) => [el.textContent, el.className]);
-    assert.ok(fact[0].includes('Strained motion (peak torque as a share of strength: knee'), fact[0]);
+    assert.ok(fact[0].includes("Strained motion (peak torque as a share of the joint's strength in the model: knee"), fact[0]);
     assert.equal(fact[1], 'bad');
     assert.deepEqual(s.consoleErrors, []);
   } finally { await s.close(); }

@@ -72,7 +72,7 @@ pub fn strained_sentence(strained: &[(String, f64)]) -> Option<String> {
     }
     let joints: Vec<String> = strained.iter().map(|(j, s)| format!("{j} {:.0} %", 100.0 * s)).collect();
     Some(format!(
-        "Strained motion (peak torque as a share of strength: {}; an unstrained motion of the model needs about a third). The model moves at the edge of what it can do; there, motions of very different effort are each locally optimal, and inputs that differ in the seventh digit can move the plan by degrees. Read this plan as one of several (docs/sit-to-stand.md, \"Strained motions\").",
+        "Strained motion (peak torque as a share of the joint's strength in the model: {}; an unstrained motion needs about a third). For strained sit-to-stands the solver found different solutions after negligible changes of the inputs: in a sample of 12, the recommended anteversion moved by 4–13° for 4 of them. Treat this plan's anteversion as uncertain (docs/sit-to-stand.md, \"Strained motions\").",
         joints.join(", ")
     ))
 }

@@ -611,9 +611,13 @@ pub struct StsResult {
     /// Active (muscle) torques u = ID − passive − Qseat (N·m).
     pub joint_torques_nm: BTreeMap<String, Vec<f64>>,
     /// Per joint name: the peak |active torque| over the motion as a share of the joint's
-    /// strength (1: the strength bound is reached). See [`StsResult::strained_joints`].
+    /// strength in the model, `StsSettings::joint_strength_nm` (1: the bound |u| ≤ u_max is
+    /// reached). For the trunk levels that bound is the cost's 250·√6 N·m per level, not the
+    /// 250 N·m of the trunk extensors as one group, so their share understates the trunk's load
+    /// (docs/sit-to-stand.md, "Strained motions"). See [`StsResult::strained_joints`]. Empty in
+    /// results serialised before it existed (read back as unstrained).
     #[serde(default)]
-    pub peak_strength_share: BTreeMap<String, f64>,
+    pub peak_strength_shares: BTreeMap<String, f64>,
     /// Pelvic tilt (deg, posterior positive).
     pub pelvic_tilt_deg: Vec<f64>,
     /// Lumbar lordosis (deg): angle between the S1 endplate and the lower endplate of T12.
@@ -653,10 +657,10 @@ impl StsResult {
     }
 
     /// The joint with the largest peak torque as a share of its strength, and that share
-    /// ([`StsResult::peak_strength_share`]; the first joint by name among equals; ("", 0) for a
+    /// ([`StsResult::peak_strength_shares`]; the first joint by name among equals; ("", 0) for a
     /// result without torques).
     pub fn peak_strength(&self) -> (String, f64) {
-        self.peak_strength_share
+        self.peak_strength_shares
             .iter()
             .fold((String::new(), 0.0), |best, (j, s)| if *s > best.1 { (j.clone(), *s) } else { best })
     }
@@ -671,7 +675,7 @@ impl StsResult {
     /// motions").
     pub fn strained_joints(&self) -> Vec<(String, f64)> {
         let mut strained: Vec<(String, f64)> =
-            self.peak_strength_share.iter().filter(|(_, s)| **s >= STRAIN_SHARE).map(|(j, s)| (j.clone(), *s)).collect();
+            self.peak_strength_shares.iter().filter(|(_, s)| **s >= STRAIN_SHARE).map(|(j, s)| (j.clone(), *s)).collect();
         strained.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
         strained
     }
@@ -1186,7 +1190,7 @@ fn finish(scenario: &Scenario, settings: &StsSettings, problem: OcpProblem<StsFu
         joint_angles_deg: BTreeMap::new(),
         joint_velocities_deg_s: BTreeMap::new(),
         joint_torques_nm: BTreeMap::new(),
-        peak_strength_share: BTreeMap::new(),
+        peak_strength_shares: BTreeMap::new(),
         pelvic_tilt_deg: Vec::with_capacity(np),
         lumbar_lordosis_deg: Vec::with_capacity(np),
         hip_flexion_deg: Vec::with_capacity(np),
@@ -1233,7 +1237,7 @@ fn finish(scenario: &Scenario, settings: &StsSettings, problem: OcpProblem<StsFu
         r.joint_angles_deg.insert(JOINT_NAMES[i].into(), std::mem::take(&mut angles[i]));
         r.joint_velocities_deg_s.insert(JOINT_NAMES[i].into(), std::mem::take(&mut speeds[i]));
         let peak = torques[i].iter().fold(0.0f64, |m, u| m.max(u.abs()));
-        r.peak_strength_share.insert(JOINT_NAMES[i].into(), peak * f.inv_strength[i]);
+        r.peak_strength_shares.insert(JOINT_NAMES[i].into(), peak * f.inv_strength[i]);
         r.joint_torques_nm.insert(JOINT_NAMES[i].into(), std::mem::take(&mut torques[i]));
     }
     StsSolution { attempts: Vec::new(), result: r, ocp, problem }

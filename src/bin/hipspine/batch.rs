@@ -43,9 +43,9 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let errors = results.iter().filter(|r| r.error.is_some()).count();
     // a column's index among a row's cells (the first three columns are row, id and error)
     let cell = |name: &str| OUTPUT_COLUMNS.iter().position(|c| *c == name).expect("an output column") - 3;
-    let (status, strained) = (cell("status"), cell("strained"));
-    let unconverged = results.iter().filter(|r| r.cells.get(status).is_some_and(|s| s != hipspine::sts::SolveStatus::Converged.as_str())).count();
-    let strained = results.iter().filter(|r| r.cells.get(strained).is_some_and(|s| s == "true")).count();
+    let (status_cell, strained_cell) = (cell("status"), cell("strained"));
+    let unconverged = results.iter().filter(|r| r.cells.get(status_cell).is_some_and(|s| s != hipspine::sts::SolveStatus::Converged.as_str())).count();
+    let strained = results.iter().filter(|r| r.cells.get(strained_cell).is_some_and(|s| s == "true")).count();
     eprintln!(
         "\nbatch: {} rows in, {} rows out, {errors} with an error, {unconverged} not converged, {strained} strained (docs/sit-to-stand.md, \"Strained motions\"); {secs:.1} s on {threads} threads ({:.2} patients/s), {} mesh{}",
         n,

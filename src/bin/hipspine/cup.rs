@@ -52,6 +52,15 @@ pub fn parameters_of(r: &StsResult, fit: &Option<RadiographFit>, knee: f64) -> R
     Ok(model_parameters(&model, &settings))
 }
 
+/// Whether a motion is strained (`sts::STRAIN_SHARE`), as every JSON output gives it: the most
+/// loaded joint and its peak share (`peak_strength_joint`, `peak_strength_share`: the batch's
+/// columns), `strained`, and the strained joints with their shares.
+pub fn strain_json(r: &hipspine::sts::StsResult) -> serde_json::Map<String, serde_json::Value> {
+    let (joint, share) = r.peak_strength();
+    let v = serde_json::json!({"peak_strength_joint": joint, "peak_strength_share": share, "strained": r.is_strained(), "strained_joints": r.strained_joints()});
+    v.as_object().expect("an object").clone()
+}
+
 fn json(v: &impl serde::Serialize) -> Result<(), String> {
     println!("{}", serde_json::to_string_pretty(v).map_err(|e| e.to_string())?);
     Ok(())
@@ -173,10 +182,9 @@ pub fn run_optimize_cup(raw: &[String]) -> Result<(), String> {
             "sitting_knee_deg": knee, "implant": implant_json(&implant),
             "category": category.label_with_sacrum(),
             "delta_ss_deg": r.delta_ss_deg, "peak_hip_flexion_deg": r.peak_hip_flexion_deg,
-            "peak_strength_joint": r.peak_strength().0, "peak_strength_share": r.peak_strength().1,
-            "strained": r.is_strained(), "strained_joints": r.strained_joints(),
         });
         let o = v.as_object_mut().expect("an object");
+        o.extend(strain_json(&r));
         o.extend(recommendation_json(&rec, &two, (lo, hi), rec.critical.percent_of_motion, rec.critical.side.name()));
         o.insert("functional_sitting_anteversion_deg".into(), serde_json::json!(seated.anteversion_deg()));
         o.insert("functional_sitting_inclination_deg".into(), serde_json::json!(seated.inclination_deg()));
@@ -273,6 +281,8 @@ fn optimize_cup_for_activities(
     let status = sols.iter().map(|s| s.result.result.status).find(|s| !s.is_converged()).unwrap_or(hipspine::sts::SolveStatus::Converged);
     let peak = sols.iter().map(|s| s.result.result.peak_hip_flexion_deg).fold(f64::NEG_INFINITY, f64::max);
     let names: Vec<&str> = list.iter().map(|a| a.name()).collect();
+    let result_of = |a: Activity| &sols.iter().find(|s| s.result.activity == a).expect("every activity solved").result.result;
+    let strained: Vec<&str> = list.iter().filter(|a| result_of(**a).is_strained()).map(|a| a.name()).collect();
     let instant_json = |i: &Option<ActivityInstant>| {
         i.as_ref().map(|i| {
             serde_json::json!({"activity": i.activity, "percent_of_motion": round9(i.percent_of_motion), "time_s": i.time_s,
@@ -284,9 +294,11 @@ fn optimize_cup_for_activities(
             .per_activity
             .iter()
             .map(|p| {
-                serde_json::json!({"activity": p.activity, "recommended_anteversion_deg": p.recommended_anteversion_deg,
+                let mut v = serde_json::json!({"activity": p.activity, "recommended_anteversion_deg": p.recommended_anteversion_deg,
                     "recommended_inclination_deg": p.recommended_inclination_deg, "min_aid_deg": p.min_aid_deg,
-                    "min_aid_on_union_deg": p.min_aid_on_union_deg, "peak_hip_flexion_deg": p.peak_hip_flexion_deg, "status": p.status})
+                    "min_aid_on_union_deg": p.min_aid_on_union_deg, "peak_hip_flexion_deg": p.peak_hip_flexion_deg, "status": p.status});
+                v.as_object_mut().expect("an object").extend(strain_json(result_of(p.activity)));
+                v
             })
             .collect();
         let mut v = serde_json::json!({
@@ -299,6 +311,7 @@ fn optimize_cup_for_activities(
             "category": category.label_with_sacrum(),
             "delta_ss_deg": delta_ss, "peak_hip_flexion_deg": peak,
             "per_activity": per,
+            "strained_activities": strained,
         });
         let o = v.as_object_mut().expect("an object");
         o.extend(recommendation_json(rec, &two.recommendation, (lo, hi), u.binding.percent_of_motion, u.binding.side.name()));
@@ -333,6 +346,11 @@ fn optimize_cup_for_activities(
         );
     }
     println!("(on union: that activity's own optimum evaluated over all the chosen activities)");
+    for a in list {
+        if let Some(t) = strained_sentence(&result_of(*a).strained_joints()) {
+            println!("{}: {t}", a.name());
+        }
+    }
     if let Some(a) = &analysis {
         println!("\nPlacement error over the union of the activities (a placement impinges if any activity impinges):");
         print_placement(a);

@@ -38,6 +38,7 @@ pub fn run_simulate(raw: &[String]) -> Result<(), String> {
         let params = crate::cup::parameters_of(&a.result, &fit, settings.sitting_knee_deg)?;
         let mut extra = crate::cup::parameters_json(&params);
         extra.insert("mesh".into(), serde_json::json!(a.result.transcription));
+        extra.extend(crate::cup::strain_json(&a.result));
         match &fit {
             Some(f) => extra.extend(crate::radiograph_args::fit_json(f, None)),
             None => {
