@@ -547,3 +547,22 @@ fn cli_optimize_cup_for_activities_names_the_binding_one_and_each_alone() {
     assert_eq!(code, 2);
     assert!(err.contains("--activities") && err.contains("twice"), "{err}");
 }
+
+#[test]
+fn an_activity_card_says_when_its_motion_is_strained() {
+    // Patient p0023 of `python3 scripts/generate_patients.py 1000 14`: its stand-to-sit needs
+    // the knee's full strength, as its sit-to-stand does (docs/sit-to-stand.md, "Strained
+    // motions"); the default patient's stand-to-sit needs about a third.
+    use hipspine::activity::view::ActivitySession;
+    use hipspine::planner::PlanRequest;
+    use hipspine::radiograph::Radiographs;
+    let clock = || 0.0;
+    let mut p0023 = PlanRequest::default();
+    p0023.radiographs = Radiographs { pi_deg: Some(39.5), pt_standing_deg: Some(21.6), ss_standing_deg: Some(18.0), ll_standing_deg: Some(42.4), pt_sitting_deg: Some(55.5), ss_sitting_deg: Some(-15.9), ll_sitting_deg: Some(14.6), ..Default::default() };
+    let strained = ActivitySession::new(Activity::StandToSit).plan(&p0023, &clock).unwrap();
+    assert!(strained.converged, "{}", strained.status);
+    let text = strained.strained_text.expect("a strained stand-to-sit says so");
+    assert!(text.starts_with("Strained motion (peak torque as a share of the joint's strength in the model: knee"), "{text}");
+    let plain = ActivitySession::new(Activity::StandToSit).plan(&PlanRequest::default(), &clock).unwrap();
+    assert!(plain.converged && plain.strained_text.is_none(), "{:?}", plain.strained_text);
+}

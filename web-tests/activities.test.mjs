@@ -198,3 +198,18 @@ test('the single-file offline build covers the activities', async () => {
     assert.deepEqual(errors, []);
   } finally { await context.close(); }
 });
+
+test('a strained activity says so in red under its stick figure', async () => {
+  // Patient p0023 of `python3 scripts/generate_patients.py 1000 14`: its stand-to-sit needs the
+  // knee's full strength (tests/activities.rs plans the same natively)
+  const p0023 = { pi_deg: 39.5, pt_standing_deg: 21.6, ss_standing_deg: 18, ll_standing_deg: 42.4, pt_sitting_deg: 55.5, ss_sitting_deg: -15.9, ll_sitting_deg: 14.6 };
+  const hash = '#' + new URLSearchParams([...Object.entries(p0023).map(([k, v]) => [k, String(v)]), ['activities', 'sit-to-stand,stand-to-sit']]).toString();
+  const s = await openPage(browser, { hash });
+  try {
+    await waitUnion(s.page, ['sit-to-stand', 'stand-to-sit']);
+    const cap = await s.page.$eval('#act-sticks figure[data-activity="stand-to-sit"] figcaption', (el) => [el.textContent, el.className]);
+    assert.ok(cap[0].includes("Strained motion (peak torque as a share of the joint's strength in the model: knee"), cap[0]);
+    assert.equal(cap[1], 'bad');
+    assert.deepEqual(s.consoleErrors, []);
+  } finally { await s.close(); }
+});

@@ -322,7 +322,10 @@ function actDrawSticks(cursor) {
     for (let i = 1; i < pm.length; i++) if (Math.abs(pm[i] - cursor) < Math.abs(pm[k] - cursor)) k = i;
     const spec = Object.assign({}, v.frames.template, { points: v.frames.points[k], critical: false, title: `${a}, ${actFmt(pm[k], 0)} %` });
     drawPlot(wasm_bindgen.draw_stick_figure, 'act-stick-' + a, spec);
-    fig.querySelector('figcaption').textContent = v.summary;
+    // a strained motion's sentence (written by the core) follows the summary, in red
+    const cap = fig.querySelector('figcaption');
+    cap.textContent = v.strained_text ? `${v.summary} ${v.strained_text}` : v.summary;
+    cap.className = v.strained_text ? 'bad' : '';
   }
 }
 

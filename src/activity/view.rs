@@ -34,6 +34,9 @@ pub struct ActivityView {
     pub peak_hip_flexion_deg: f64,
     /// The activity in words: its seat, its reach, its peak ([`describe`]).
     pub summary: String,
+    /// When the motion is strained (`sts::STRAIN_SHARE`), what that means, in the words of the
+    /// sit-to-stand's motion fact (`planner::answer::strained_sentence`); `None` otherwise.
+    pub strained_text: Option<String>,
     pub frames: FramesView,
 }
 
@@ -175,6 +178,7 @@ impl ActivitySession {
             hip_flexion_deg: s.hip_flexion_deg.clone(),
             peak_hip_flexion_deg: s.peak_hip_flexion_deg,
             summary: describe(r),
+            strained_text: crate::planner::answer::strained_sentence(&s.strained_joints()),
             frames: frames_seated(s, ankle, seated),
         })
     }
