@@ -179,12 +179,14 @@ fn a_plan_request_takes_the_radiographs_and_refuses_a_conflicting_triple_by_name
 
 #[test]
 fn a_patient_whose_cold_solve_does_not_converge_gets_one_answer_from_every_command() {
-    // Patient p0083 of `python3 scripts/generate_patients.py 1000 14` (fitted stiffness factor
-    // 0.757): the cold solve and its grid neighbours end unconverged, and the same patient's
-    // normal spine, solved and continued to this spine, converges. Until 2026-12-24 only the
+    // Patient p0975 of `python3 scripts/generate_patients.py 1000 14` (fitted stiffness factor
+    // 1.016): the cold solve and its restarts end unconverged, and the same patient's normal
+    // spine, solved and continued to this spine, converges. Until 2026-12-24 only the
     // activities' solver (`simulate`) took that continuation; `optimize-cup`, `batch` and the
-    // page reported this patient "stalled". Now `SitToStand::solve` takes it for every command.
-    let radiographs = ["--pi", "35.6", "--pt-standing", "14.5", "--ss-standing", "21.2", "--ll-standing", "41.8", "--pt-sitting", "44.3", "--ss-sitting", "-8.7", "--ll-sitting", "18.9", "--json"];
+    // page reported such patients "stalled". Now `SitToStand::solve` takes it for every command.
+    // (The patient this test used before, p0083, is finished by the exact restart since
+    // 2026-12-25, before any continuation: docs/sit-to-stand.md, "The exact restart".)
+    let radiographs = ["--pi", "61.4", "--pt-standing", "17.1", "--ss-standing", "44.3", "--ll-standing", "62.2", "--pt-sitting", "36.8", "--ss-sitting", "24.6", "--ll-sitting", "45.9", "--json"];
     let run = |command: &str| -> serde_json::Value {
         let out = hipspine(&[&[command][..], &radiographs[..]].concat());
         assert!(out.status.success(), "{command}: {}", String::from_utf8_lossy(&out.stderr));
@@ -195,6 +197,64 @@ fn a_patient_whose_cold_solve_does_not_converge_gets_one_answer_from_every_comma
     assert_eq!((sim["status"].as_str(), cup["status"].as_str()), (Some("converged"), Some("converged")));
     assert_eq!(sim["iterations"], cup["iterations"]);
     assert_eq!(sim["peak_hip_flexion_deg"], cup["peak_hip_flexion_deg"]);
+    // and the answer is the spine continuation's
+    let converged = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+    let patient = Radiographs { pi_deg: Some(61.4), pt_standing_deg: Some(17.1), ss_standing_deg: Some(44.3), ll_standing_deg: Some(62.2), pt_sitting_deg: Some(36.8), ss_sitting_deg: Some(24.6), ll_sitting_deg: Some(45.9), ..Default::default() };
+    let fit = fit_radiographs(&Scenario::default(), &converged, &patient).unwrap();
+    let sol = SitToStand::new().solve(&fit.scenario, &fit.settings).unwrap();
+    let last = sol.attempts.last().unwrap();
+    assert_eq!((last.kind, last.status), ("spine continuation", hipspine::sts::SolveStatus::Converged));
+    assert_eq!(serde_json::json!(sol.result.peak_hip_flexion_deg), sim["peak_hip_flexion_deg"]);
+}
+
+#[test]
+fn a_cold_solve_that_ends_near_its_optimum_unconverged_is_finished_by_the_exact_restart() {
+    // Patients of `python3 scripts/generate_patients.py 1000 14`. Before the exact restart
+    // (docs/sit-to-stand.md, "The exact restart") p0308 ended `stalled` after 1,050 iterations and
+    // p0771 at the iteration limit after 1,071: their cold runs cycle close to an optimum, which
+    // the Gauss–Newton-plus-constraints Hessian does not finish. p0215 (a strained motion) is
+    // one the exact restart does not finish: the adaptive-μ restart after it still gets the
+    // budget it had before and converges, as it did, beyond the 500 iterations of the budget.
+    let patient = |v: [f64; 7]| Radiographs {
+        pi_deg: Some(v[0]),
+        pt_standing_deg: Some(v[1]),
+        ss_standing_deg: Some(v[2]),
+        ll_standing_deg: Some(v[3]),
+        pt_sitting_deg: Some(v[4]),
+        ss_sitting_deg: Some(v[5]),
+        ll_sitting_deg: Some(v[6]),
+        ..Default::default()
+    };
+    use hipspine::sts::{SolveStatus, EXACT_RESTART_ITERATIONS};
+    let cases = [
+        ("p0308", patient([42.1, 17.6, 24.5, 48.9, 34.1, 8.0, 45.2]), vec![("cold", SolveStatus::Stalled), ("exact restart", SolveStatus::Converged)]),
+        ("p0771", patient([58.8, 19.4, 39.4, 61.7, 33.4, 25.4, 56.8]), vec![("cold", SolveStatus::IterationLimit), ("exact restart", SolveStatus::Converged)]),
+        (
+            "p0215",
+            patient([57.0, 13.9, 43.1, 70.4, 55.6, 1.3, 38.6]),
+            vec![("cold", SolveStatus::Stalled), ("exact restart", SolveStatus::IterationLimit), ("adaptive-mu restart", SolveStatus::Converged)],
+        ),
+    ];
+    let converged = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+    for (id, radiographs, expected) in cases {
+        let fit = fit_radiographs(&Scenario::default(), &converged, &radiographs).unwrap();
+        let sol = SitToStand::new().solve(&fit.scenario, &fit.settings).unwrap();
+        let kinds: Vec<(&str, SolveStatus)> = sol.attempts.iter().map(|a| (a.kind, a.status)).collect();
+        let total: usize = sol.attempts.iter().map(|a| a.iterations).sum();
+        eprintln!("{id}: {} after {} iterations, {kinds:?}", sol.result.status, sol.result.iterations);
+        assert_eq!(kinds, expected, "{id}");
+        assert_eq!(sol.result.status, "converged", "{id}");
+        assert_eq!(sol.result.iterations, total, "{id}");
+        let exact = &sol.attempts[1];
+        assert!(exact.iterations <= EXACT_RESTART_ITERATIONS, "{id}: {}", exact.iterations);
+        if id == "p0215" {
+            assert_eq!(exact.iterations, EXACT_RESTART_ITERATIONS);
+            assert!(total > fit.settings.max_iterations, "{id}: {total}");
+        } else {
+            // finished within a few Newton steps of where the cold run stopped
+            assert!(exact.iterations <= 6, "{id}: {}", exact.iterations);
+        }
+    }
 }
 
 #[test]

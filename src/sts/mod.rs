@@ -92,6 +92,14 @@ pub const CONVERGED_COLD_ATTEMPT_ITERATIONS: usize = 200;
 /// in 36 with the Gauss–Newton-plus-constraints Hessian (docs/sit-to-stand.md).
 pub const EXACT_WARM_START_ITERATIONS: usize = 20;
 
+/// [`Transcription::Converged`]: iteration cap of the exact restart of a cold solve
+/// ([`SitToStand::solve`]): a first cold attempt that ends unconverged (stalled, or at its cap) is
+/// restarted primal–dual from its last iterate with the exact Hessian (`HessianMode::ExactTape`)
+/// before the adaptive-μ restart. Measured on the 1,000-patient cohort (docs/sit-to-stand.md,
+/// "The exact restart"): those that converge take 1–6 iterations; 20, as for the warm re-solve's
+/// exact attempt ([`EXACT_WARM_START_ITERATIONS`]).
+pub const EXACT_RESTART_ITERATIONS: usize = 20;
+
 /// [`Transcription::Converged`]: iterations one exact Hessian serves in that warm re-solve
 /// (`nlp::SolverOptions::hessian_reuse`): evaluated at the warm start and at every third iterate
 /// after it (afresh after a shortened or corrected step, a restoration or a watchdog return,
@@ -724,7 +732,7 @@ impl StsSolution {
 /// One NLP run of a solve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveAttempt {
-    /// "cold", "adaptive-mu restart", "neighbour grid", "continuation", "resume", "polish",
+    /// "cold", "exact restart", "adaptive-mu restart", "neighbour grid", "continuation", "resume", "polish",
     /// "warm", "exact warm" (the converged mesh's exact-Hessian warm start that did not finish)
     /// or "warm from the exact attempt" (its fallback, from where it stopped).
     pub kind: &'static str,
@@ -852,7 +860,9 @@ impl SitToStand {
     /// With [`Transcription::Converged`] the cold phase runs straight to the final tolerance (no
     /// polish; [`StsSettings::cold_nlp_tolerance`]), its first attempt capped at
     /// [`CONVERGED_COLD_ATTEMPT_ITERATIONS`], and a first attempt that ends unconverged is
-    /// restarted primal–dual with the adaptive barrier update before any neighbouring grid.
+    /// restarted primal–dual from its last iterate, first with the exact Hessian (at most
+    /// [`EXACT_RESTART_ITERATIONS`], on top of the budget), then with the adaptive barrier update,
+    /// before any neighbouring grid.
     ///
     /// If all that leaves the scenario unconverged, two continuations follow (listed in the
     /// attempts and counted in the iterations: the grid's when it converges, the spine's whenever
@@ -928,13 +938,29 @@ impl SitToStand {
             Ok(p)
         };
         let mut problem = build(self, scenario)?;
-        let budget = settings.max_iterations;
+        let mut budget = settings.max_iterations;
         let cap = cold_attempt_iterations(settings);
         problem.options.nlp.max_iterations = budget.min(cap);
         let first = self.run_with(&problem, None, true)?;
         let mut attempts = vec![SolveAttempt::of("cold", &problem, &first)];
         let mut spent = first.iterations;
         if first.status != SolverStatus::Solved && settings.transcription == Transcription::Converged && spent < budget {
+            // A cold run can stall or reach its cap close to an optimum, its iterates cycling
+            // there (measured: three iterates repeating at μ = 1e-7, the dual infeasibility not
+            // falling below 1e-5). The Gauss–Newton-plus-constraints Hessian lacks the curvature
+            // of the cost's residuals; Newton's method with the exact Hessian from the last
+            // iterate (primal–dual, as a warm start) finishes most of them in 1–6 iterations
+            // (docs/sit-to-stand.md, "The exact restart"). A restart that does not
+            // finish within its cap extends the budget by its own iterations, so the adaptive-μ
+            // restart and everything after it run as they did without it.
+            let mut exact = problem.clone();
+            exact.options.hessian = HessianMode::ExactTape;
+            exact.options.nlp.max_iterations = EXACT_RESTART_ITERATIONS;
+            let before = spent;
+            if let Some(ocp) = self.attempt("exact restart", &exact, Some(&first), false, &mut attempts, &mut spent)? {
+                return Ok(finish_with(scenario, settings, exact, ocp, attempts));
+            }
+            budget += spent - before;
             // the converged transcription's cold run can end in a cycle near the optimum (one
             // spine of the eight, fused-stiff-S1-L5-L4: three iterates repeating at μ = 1e-7,
             // dual infeasibility 3.5e-6 … 1.8e-2, to the iteration limit); a primal–dual restart
