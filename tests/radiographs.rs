@@ -212,9 +212,9 @@ fn a_cold_solve_that_ends_near_its_optimum_unconverged_is_finished_by_the_exact_
     // Patients of `python3 scripts/generate_patients.py 1000 14`. Before the exact restart
     // (docs/sit-to-stand.md, "The exact restart") p0308 ended `stalled` after 1,050 iterations and
     // p0771 at the iteration limit after 1,071: their cold runs cycle close to an optimum, which
-    // the Gauss–Newton-plus-constraints Hessian does not finish. p0215 (a strained motion) is
-    // one the exact restart does not finish: the adaptive-μ restart after it still gets the
-    // budget it had before and converges, as it did, beyond the 500 iterations of the budget.
+    // the Gauss–Newton-plus-constraints Hessian does not finish. p0230 is one the exact restart
+    // does not finish: the adaptive-μ restart after it still gets the budget it had before (the
+    // budget less the cold attempt's iterations), and converges.
     let patient = |v: [f64; 7]| Radiographs {
         pi_deg: Some(v[0]),
         pt_standing_deg: Some(v[1]),
@@ -225,13 +225,14 @@ fn a_cold_solve_that_ends_near_its_optimum_unconverged_is_finished_by_the_exact_
         ll_sitting_deg: Some(v[6]),
         ..Default::default()
     };
+    use hipspine::collocation::HessianMode;
     use hipspine::sts::{SolveStatus, EXACT_RESTART_ITERATIONS};
     let cases = [
         ("p0308", patient([42.1, 17.6, 24.5, 48.9, 34.1, 8.0, 45.2]), vec![("cold", SolveStatus::Stalled), ("exact restart", SolveStatus::Converged)]),
         ("p0771", patient([58.8, 19.4, 39.4, 61.7, 33.4, 25.4, 56.8]), vec![("cold", SolveStatus::IterationLimit), ("exact restart", SolveStatus::Converged)]),
         (
-            "p0215",
-            patient([57.0, 13.9, 43.1, 70.4, 55.6, 1.3, 38.6]),
+            "p0230",
+            patient([34.2, 14.1, 20.1, 49.0, 31.8, 2.4, 32.8]),
             vec![("cold", SolveStatus::Stalled), ("exact restart", SolveStatus::IterationLimit), ("adaptive-mu restart", SolveStatus::Converged)],
         ),
     ];
@@ -245,14 +246,18 @@ fn a_cold_solve_that_ends_near_its_optimum_unconverged_is_finished_by_the_exact_
         assert_eq!(kinds, expected, "{id}");
         assert_eq!(sol.result.status, "converged", "{id}");
         assert_eq!(sol.result.iterations, total, "{id}");
-        let exact = &sol.attempts[1];
-        assert!(exact.iterations <= EXACT_RESTART_ITERATIONS, "{id}: {}", exact.iterations);
-        if id == "p0215" {
+        let (cold, exact) = (&sol.attempts[0], &sol.attempts[1]);
+        assert_eq!((cold.hessian, exact.hessian), (HessianMode::GaussNewtonConstraints, HessianMode::ExactTape), "{id}");
+        assert_eq!(exact.iteration_limit, EXACT_RESTART_ITERATIONS, "{id}");
+        if id == "p0230" {
             assert_eq!(exact.iterations, EXACT_RESTART_ITERATIONS);
-            assert!(total > fit.settings.max_iterations, "{id}: {total}");
+            let adaptive = &sol.attempts[2];
+            assert_eq!(adaptive.hessian, HessianMode::GaussNewtonConstraints);
+            assert_eq!(adaptive.iteration_limit, fit.settings.max_iterations - cold.iterations, "{id}");
         } else {
             // finished within a few Newton steps of where the cold run stopped
             assert!(exact.iterations <= 6, "{id}: {}", exact.iterations);
+            assert_eq!(sol.problem.options.hessian, HessianMode::ExactTape, "{id}");
         }
     }
 }

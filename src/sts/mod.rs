@@ -96,8 +96,8 @@ pub const EXACT_WARM_START_ITERATIONS: usize = 20;
 /// ([`SitToStand::solve`]): a first cold attempt that ends unconverged (stalled, or at its cap) is
 /// restarted primal–dual from its last iterate with the exact Hessian (`HessianMode::ExactTape`)
 /// before the adaptive-μ restart. Measured on the 1,000-patient cohort (docs/sit-to-stand.md,
-/// "The exact restart"): those that converge take 1–6 iterations; 20, as for the warm re-solve's
-/// exact attempt ([`EXACT_WARM_START_ITERATIONS`]).
+/// "The exact restart"): those it finishes take 1–10 iterations (1–6 for the 8 it rescued from
+/// an unconverged end); 20, as for the warm re-solve's exact attempt ([`EXACT_WARM_START_ITERATIONS`]).
 pub const EXACT_RESTART_ITERATIONS: usize = 20;
 
 /// [`Transcription::Converged`]: iterations one exact Hessian serves in that warm re-solve
@@ -738,6 +738,10 @@ pub struct SolveAttempt {
     pub kind: &'static str,
     pub segments: usize,
     pub tolerance: f64,
+    /// The run's own iteration limit (its cap within the solve's budget).
+    pub iteration_limit: usize,
+    /// The Hessian the run used (the cold solve's, or the exact one of the restarts and warm starts).
+    pub hessian: HessianMode,
     /// As in [`StsResult::status`] (stalled for a first attempt stopped by the stall detector).
     pub status: SolveStatus,
     pub iterations: usize,
@@ -758,6 +762,8 @@ impl SolveAttempt {
             kind,
             segments: problem.options.segments,
             tolerance: problem.options.nlp.tolerance,
+            iteration_limit: problem.options.nlp.max_iterations,
+            hessian: problem.options.hessian,
             status,
             iterations: ocp.iterations,
             factorizations: ocp.nlp.factorizations,
@@ -949,8 +955,8 @@ impl SitToStand {
             // there (measured: three iterates repeating at μ = 1e-7, the dual infeasibility not
             // falling below 1e-5). The Gauss–Newton-plus-constraints Hessian lacks the curvature
             // of the cost's residuals; Newton's method with the exact Hessian from the last
-            // iterate (primal–dual, as a warm start) finishes most of them in 1–6 iterations
-            // (docs/sit-to-stand.md, "The exact restart"). A restart that does not
+            // iterate (primal–dual, as a warm start) finishes most of the unstrained ones in a
+            // few iterations (docs/sit-to-stand.md, "The exact restart"). A restart that does not
             // finish within its cap extends the budget by its own iterations, so the adaptive-μ
             // restart and everything after it run as they did without it.
             let mut exact = problem.clone();
