@@ -97,7 +97,6 @@ fn every_batch_row_is_the_optimize_cup_plan_of_that_patient_bit_for_bit_in_any_o
 
     // every number of every planned row is the one `optimize-cup --json` (and, for the
     // Lewinnek count, `lewinnek --json`) prints for that patient
-    let col = |name: &str| OUTPUT_COLUMNS.iter().position(|c| *c == name).unwrap() - 3;
     fn json_key(column: &str) -> &str {
         match column {
             "delta_ss_deg" => "posture_delta_ss_deg",
@@ -123,7 +122,7 @@ fn every_batch_row_is_the_optimize_cup_plan_of_that_patient_bit_for_bit_in_any_o
         assert!(out.status.success(), "{}: {stderr}", r.id);
         let single = String::from_utf8(out.stdout).unwrap();
         for name in &OUTPUT_COLUMNS[3..] {
-            let cell = &r.cells[col(name)];
+            let cell = r.cell(name).unwrap();
             let value = if *name == "lewinnek_impinging" {
                 let mut args = vec!["lewinnek".to_string(), "--json".to_string()];
                 args.extend(options_of(line));
@@ -137,13 +136,13 @@ fn every_batch_row_is_the_optimize_cup_plan_of_that_patient_bit_for_bit_in_any_o
             assert!(same(cell, &value), "{} `{name}`: batch `{cell}`, optimize-cup `{value}`", r.id);
             compared += 1;
         }
-        assert_eq!(r.cells[col("status")], "converged", "{}", r.id);
+        assert_eq!(r.cell("status"), Some("converged"), "{}", r.id);
     }
     assert_eq!(compared, 3 * (OUTPUT_COLUMNS.len() - 3));
     // the rows exercise the optional columns: a fitted factor, a reference frame, none fitted
-    assert!(!one[0].cells[col("fitted_stiffness_factor")].is_empty());
-    assert!(!one[2].cells[col("reference_anteversion_deg")].is_empty());
-    assert!(one[4].cells[col("fitted_stiffness_factor")].is_empty());
+    assert!(!one[0].cell("fitted_stiffness_factor").unwrap().is_empty());
+    assert!(!one[2].cell("reference_anteversion_deg").unwrap().is_empty());
+    assert!(one[4].cell("fitted_stiffness_factor").unwrap().is_empty());
 }
 
 /// `hipspine batch --mesh converged`: every row is the plan of `optimize-cup --mesh converged`
@@ -191,9 +190,8 @@ fn the_warm_started_batch_loses_no_row_and_does_not_depend_on_the_threads() {
     let two = run_batch(&rows, BatchOptions { threads: 2, warm: true }, &|_| {});
     assert_eq!(one, two);
     assert_eq!(one.len(), 5);
-    let status = OUTPUT_COLUMNS.iter().position(|c| *c == "status").unwrap() - 3;
     for r in one.iter().filter(|r| r.error.is_none()) {
-        assert_eq!(r.cells[status], "converged", "{}", r.id);
+        assert_eq!(r.cell("status"), Some("converged"), "{}", r.id);
     }
     assert_eq!(one.iter().filter(|r| r.error.is_some()).count(), 2);
 }

@@ -109,6 +109,15 @@ pub struct PatientResult {
     pub cells: Vec<String>,
 }
 
+impl PatientResult {
+    /// The formatted cell of `column`, one of [`OUTPUT_COLUMNS`] after `row`, `id` and `error`
+    /// (`None` for another name, or for a row without cells).
+    pub fn cell(&self, column: &str) -> Option<&str> {
+        let i = OUTPUT_COLUMNS[3..].iter().position(|c| *c == column)?;
+        self.cells.get(i).map(String::as_str)
+    }
+}
+
 /// Parses the CSV. A bad header (an unknown column, a repeated one) fails the whole file, naming
 /// the column; a bad cell fails only its row.
 pub fn parse_patients_csv(text: &str) -> Result<Vec<Result<PatientRow, (usize, String)>>, InputError> {

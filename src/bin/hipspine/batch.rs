@@ -3,7 +3,7 @@
 //! between similar patients, faster but not identical (docs/results.md).
 
 use crate::args::Args;
-use hipspine::radiograph::batch::{parse_patients_csv, results_csv, run_batch, BatchOptions, OUTPUT_COLUMNS};
+use hipspine::radiograph::batch::{parse_patients_csv, results_csv, run_batch, BatchOptions};
 use std::io::Write;
 use std::time::Instant;
 
@@ -41,11 +41,8 @@ pub fn run(raw: &[String]) -> Result<(), String> {
     let results = run_batch(&rows, BatchOptions { threads, warm }, &progress);
     let secs = t0.elapsed().as_secs_f64();
     let errors = results.iter().filter(|r| r.error.is_some()).count();
-    // a column's index among a row's cells (the first three columns are row, id and error)
-    let cell = |name: &str| OUTPUT_COLUMNS.iter().position(|c| *c == name).expect("an output column") - 3;
-    let (status_cell, strained_cell) = (cell("status"), cell("strained"));
-    let unconverged = results.iter().filter(|r| r.cells.get(status_cell).is_some_and(|s| s != hipspine::sts::SolveStatus::Converged.as_str())).count();
-    let strained = results.iter().filter(|r| r.cells.get(strained_cell).is_some_and(|s| s == "true")).count();
+    let unconverged = results.iter().filter(|r| r.cell("status").is_some_and(|s| s != hipspine::sts::SolveStatus::Converged.as_str())).count();
+    let strained = results.iter().filter(|r| r.cell("strained") == Some("true")).count();
     eprintln!(
         "\nbatch: {} rows in, {} rows out, {errors} with an error, {unconverged} not converged, {strained} strained (docs/sit-to-stand.md, \"Strained motions\"); {secs:.1} s on {threads} threads ({:.2} patients/s), {} mesh{}",
         n,
