@@ -52,6 +52,94 @@ fn ligament_is_tension_only() {
     assert_eq!(ligament_force(&ligament::ALL, 3.0, -200.0), 0.0);
 }
 
+/// The first and second derivatives of `f` at `x` by central differences.
+fn differences(f: &dyn Fn(f64) -> f64, x: f64, h: f64) -> (f64, f64) {
+    ((f(x + h) - f(x - h)) / (2.0 * h), (f(x + h) - 2.0 * f(x) + f(x - h)) / (h * h))
+}
+
+#[test]
+fn the_smooth_ramp_is_max_zero_outside_its_window_twice_differentiable_and_at_most_3w_16_above() {
+    use ligament::smooth_ramp;
+    let w = 0.01;
+    for x in [-1.0, -2.0 * w, -w, w, 2.0 * w, 1.0] {
+        assert_eq!(smooth_ramp(x, w), x.max(0.0), "at {x}");
+    }
+    // value, slope and curvature continuous at ±w (differences from inside and outside)
+    let ramp = |x: f64| smooth_ramp(x, w);
+    for edge in [-w, w] {
+        let h = 1e-4 * w;
+        let (inside, outside) = if edge < 0.0 { (edge + 2.0 * h, edge - 2.0 * h) } else { (edge - 2.0 * h, edge + 2.0 * h) };
+        let (d1_in, d2_in) = differences(&ramp, inside, h);
+        let (d1_out, d2_out) = differences(&ramp, outside, h);
+        assert!((d1_in - d1_out).abs() < 1e-3, "slope at {edge}: {d1_in} vs {d1_out}");
+        assert!((d2_in - d2_out).abs() < 1e-1 / w, "curvature at {edge}: {d2_in} vs {d2_out}");
+    }
+    // the exact max(0, x) jumps in slope by 1 at 0; the ramp's slope there is its dual derivative
+    let at_zero = smooth_ramp(Dual::<1>::var(0.0, 0), w);
+    assert_close(at_zero.re(), 3.0 * w / 16.0, 1e-15, "the largest excess, at 0");
+    assert_close(at_zero.eps[0], 0.5, 1e-12, "slope at 0");
+    // never below max(0, x), never more than 3w/16 above, non-decreasing; dual slope = differences
+    let mut last = 0.0;
+    for k in 0..=2000 {
+        let x = -1.5 * w + 3.0 * w * k as f64 / 2000.0;
+        let r = smooth_ramp(x, w);
+        assert!(r >= x.max(0.0) && r - x.max(0.0) <= 3.0 * w / 16.0 + 1e-15 && r >= last, "at {x}: {r}");
+        last = r;
+        let d = smooth_ramp(Dual::<1>::var(x, 0), w).eps[0];
+        assert_close(d, differences(&ramp, x, 1e-7 * w).0, 1e-5, &format!("slope at {x}"));
+    }
+}
+
+#[test]
+fn the_smoothed_ligament_law_is_the_model_law_away_from_slack_and_has_a_continuous_slope_at_it() {
+    use ligament::ligament_force_smoothed;
+    let w = 0.01;
+    for l in Ligament::ALL {
+        for k in [1.0, 2.0] {
+            let p = l.params().scaled(k);
+            let mut e = -20.0;
+            while e <= 20.0 {
+                for rate in [-500.0, -50.0, 0.0, 50.0] {
+                    let (exact, smooth) = (ligament_force(&p, e, rate), ligament_force_smoothed(&p, e, rate, w));
+                    let fk = elastic_force(&p, e);
+                    if p.c_n >= 0.0 || fk.abs() >= w {
+                        assert_eq!(smooth, exact, "{} ×{k} at {e} mm, {rate} mm/s", l.name());
+                    } else {
+                        let bound = 3.0 * w / 16.0 * (1.0 + rate * 0.01).max(0.0);
+                        assert!(smooth >= exact && smooth - exact <= bound + 1e-15, "{} at {e}: {smooth} vs {exact}", l.name());
+                    }
+                }
+                e += 0.25;
+            }
+        }
+    }
+    // ALL at its slack point (F_k = 0, by bisection): the model's slope jumps from 0 to ≈ 4 N/mm,
+    // the smoothed one is continuous, and its dual derivative is the difference quotient
+    let p = ligament::ALL;
+    let (mut lo, mut hi) = (-20.0, 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if elastic_force(&p, mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let slack = 0.5 * (lo + hi);
+    let slope = |e: f64, smooth: bool| {
+        let x = Dual::<1>::var(e, 0);
+        if smooth { ligament_force_smoothed(&p, x, Dual::cst(0.0), w).eps[0] } else { ligament_force(&p, x, Dual::cst(0.0)).eps[0] }
+    };
+    let d = 1e-9;
+    let jump = slope(slack + d, false) - slope(slack - d, false);
+    assert!(jump > 3.5 && jump < 4.5, "the model law's slope jump at slack: {jump} N/mm");
+    assert!((slope(slack + d, true) - slope(slack - d, true)).abs() < 1e-5, "smoothed: continuous");
+    let f = |e: f64| ligament_force_smoothed(&p, e, 0.0, w);
+    for e in [slack - 1e-3, slack, slack + 1e-3] {
+        assert_close(slope(e, true), differences(&f, e, 1e-7).0, 1e-5, &format!("ALL slope at {e} mm"));
+    }
+}
+
 #[test]
 fn ligament_damping_has_the_sign_of_the_elongation_rate() {
     let fk = elastic_force(&ligament::ALL, 3.0);

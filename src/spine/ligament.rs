@@ -123,3 +123,43 @@ pub fn ligament_force<S: Scalar>(p: &LigamentParams, elongation_mm: S, elongatio
         f
     }
 }
+
+/// max(0, x) made C²: exact outside (−`w`, `w`), and inside it the quartic w·g(x/w) with
+/// g(s) = (s + 1)³(3 − s)/16, whose value, slope and curvature meet those of max(0, x) at ±w.
+/// Above max(0, x) by at most 3w/16 (at x = 0); non-decreasing.
+#[inline]
+pub fn smooth_ramp<S: Scalar>(x: S, w: f64) -> S {
+    let r = x.re();
+    if r <= -w {
+        S::zero()
+    } else if r >= w {
+        x
+    } else {
+        let s = x / w;
+        let a = s + 1.0;
+        a * a * a * (-s + 3.0) * (w / 16.0)
+    }
+}
+
+/// [`ligament_force`] as the optimal-control problem uses it. For a ligament that can go slack
+/// (c < 0: ALL, PLL, CL) the slack clamp max(0, F_k) is a [`smooth_ramp`] of half-width
+/// `width_n` (N): the force is then C² in the elongation where it is not shortening faster than
+/// 100 mm/s (the damped clamp F ≤ 0, left as it is), equal to [`ligament_force`] wherever
+/// |F_k| ≥ `width_n` (so exactly 0 for a slack ligament), and at most 3·`width_n`/16·(1 + f·dε/dt)
+/// above it elsewhere. The others (c ≥ 0: FL, ISL, SSL) have F_k > 0 at every elongation, so no
+/// slack kink: [`ligament_force`] unchanged.
+#[inline]
+pub fn ligament_force_smoothed<S: Scalar>(p: &LigamentParams, elongation_mm: S, elongation_rate_mm_s: S, width_n: f64) -> S {
+    if p.c_n >= 0.0 {
+        return ligament_force(p, elongation_mm, elongation_rate_mm_s);
+    }
+    let fk = smooth_ramp(elastic_force(p, elongation_mm), width_n);
+    // Eq. (1) and (3); the damped clamp as in `ligament_force` (F ≤ 0 only when shortening
+    // faster than 100 mm/s, and then exactly 0 for a slack ligament as well)
+    let f = fk + fk * (elongation_rate_mm_s * (LIGAMENT_DAMPING_S_PER_M / 1000.0));
+    if f.re() <= 0.0 {
+        S::zero()
+    } else {
+        f
+    }
+}

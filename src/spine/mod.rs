@@ -167,6 +167,18 @@ impl<S: Scalar> PassiveTorques<S> {
 /// Passive torques of `level` at `theta_rad` measured from the **geometric zero** (not the
 /// neutral posture), rate `rate_rad_s`, stiffness factor `stiffness_factor`.
 pub fn passive_torques_geometric<S: Scalar>(level: LumbarLevel, theta_rad: S, rate_rad_s: S, stiffness_factor: f64) -> PassiveTorques<S> {
+    passive_torques_with(level, theta_rad, rate_rad_s, stiffness_factor, None)
+}
+
+/// [`passive_torques`] with the slack clamps of the ligaments that can go slack smoothed over
+/// `slack_width_n` (N, [`ligament::ligament_force_smoothed`]): the ligament law of the
+/// optimal-control problem (`crate::sts::problem::smooth_passive_torques`).
+pub fn passive_torques_smoothed<S: Scalar>(level: LumbarLevel, angle_rad: S, rate_rad_s: S, stiffness_factor: f64, slack_width_n: f64) -> PassiveTorques<S> {
+    passive_torques_with(level, angle_rad + NEUTRAL_ANGLE_RAD[level.index()], rate_rad_s, stiffness_factor, Some(slack_width_n))
+}
+
+/// [`passive_torques_geometric`], its ligaments' slack clamps exact (`None`) or smoothed.
+fn passive_torques_with<S: Scalar>(level: LumbarLevel, theta_rad: S, rate_rad_s: S, stiffness_factor: f64, slack_width_n: Option<f64>) -> PassiveTorques<S> {
     let g = geometry::level_geometry(level);
     let mut ligaments = [S::zero(); 6];
     let (sin, cos) = (theta_rad.sin(), theta_rad.cos());
@@ -178,7 +190,11 @@ pub fn passive_torques_geometric<S: Scalar>(level: LumbarLevel, theta_rad: S, ra
         let len = (dx * dx + dy * dy).sqrt();
         let dlen_dtheta = (dx * du[0] + dy * du[1]) / len; // mm/rad
         let elongation = len - path.rest_length_mm();
-        let force = ligament::ligament_force(&p, elongation, dlen_dtheta * rate_rad_s);
+        let rate = dlen_dtheta * rate_rad_s; // mm/s
+        let force = match slack_width_n {
+            None => ligament::ligament_force(&p, elongation, rate),
+            Some(w) => ligament::ligament_force_smoothed(&p, elongation, rate, w),
+        };
         // Force on the upper vertebra, from its insertion toward the lower one: −F·(dx, dy)/len.
         // Moment about z (N·mm) = u × f; the flexion component is its negative.
         let fx = -(force * dx) / len;
