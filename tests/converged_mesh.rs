@@ -131,7 +131,7 @@ fn a_warm_start_at_the_tolerance_stops_on_the_barrier_problems_solution() {
     assert_eq!(sts_nlp_options(&s).warm_start_mu, 1e-7);
     assert_eq!(sts_nlp_options(&StsSettings::default()).warm_start_mu, 1e-6, "the paper's mesh keeps 1e-6");
     let sc = Scenario::named("fusion-L5-L4-L3").unwrap();
-    let stepped = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..sc.clone() };
+    let stepped = Scenario { stiffness_factor: 1.2, name: "custom".into(), ..sc.clone() };
     let direct = SitToStand::new().solve_direct(&stepped, &s, None).unwrap().result;
     let mut sts = SitToStand::new();
     let cold = sts.solve(&sc, &s).unwrap();
@@ -225,8 +225,10 @@ fn the_cli_reads_the_mesh_from_the_schema_and_says_which_it_solved() {
 fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_solves_hessian() {
     // The one failure of the exact warm start seen: the pick-up (docs/activities.md), its reach
     // start, on the
-    // converged transcription, normal spine, stiffness +0.1 (the planner solves the pick-up on
-    // the paper's; this builds it on the converged one). The exact warm start does not converge
+    // converged transcription, normal spine, stiffness +0.2 (the planner solves the pick-up on
+    // the paper's; this builds it on the converged one; +0.1 until the ligaments' slack clamps
+    // were smoothed, after which its exact attempt ends with a larger optimality error than it
+    // started with, so its fallback starts from the warm start). The exact warm start does not converge
     // within EXACT_WARM_START_ITERATIONS (alone it ran to the iteration limit of 500); a run with
     // the Gauss–Newton-plus-constraints Hessian converges. It goes on from the exact attempt's
     // last iterate, which has the lower optimality error, and so needs fewer iterations than the
@@ -242,7 +244,7 @@ fn a_warm_start_the_exact_hessian_does_not_finish_is_run_again_with_the_cold_sol
     let sc = task.scenario_for(Activity::PickUp, &Scenario::named("normal").unwrap());
     let cold = sts.solve(&sc, &s).unwrap();
     assert_eq!(cold.result.status, "converged", "{:?}", cold.attempts);
-    let stepped = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..sc.clone() };
+    let stepped = Scenario { stiffness_factor: 1.2, name: "custom".into(), ..sc.clone() };
     let warm = sts.solve_warm(&stepped, &s, &cold).unwrap();
     eprintln!("{:?}", warm.attempts);
     assert_eq!(warm.result.status, "converged", "{:?}", warm.attempts);

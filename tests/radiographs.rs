@@ -179,14 +179,18 @@ fn a_plan_request_takes_the_radiographs_and_refuses_a_conflicting_triple_by_name
 
 #[test]
 fn a_patient_whose_cold_solve_does_not_converge_gets_one_answer_from_every_command() {
-    // Patient p0975 of `python3 scripts/generate_patients.py 1000 14` (fitted stiffness factor
-    // 1.016): the cold solve and its restarts end unconverged, and the same patient's normal
-    // spine, solved and continued to this spine, converges. Until 2026-12-24 only the
-    // activities' solver (`simulate`) took that continuation; `optimize-cup`, `batch` and the
-    // page reported such patients "stalled". Now `SitToStand::solve` takes it for every command.
-    // (The patient this test used before, p0083, is finished by the exact restart since
-    // 2026-12-25, before any continuation: docs/sit-to-stand.md, "The exact restart".)
-    let radiographs = ["--pi", "61.4", "--pt-standing", "17.1", "--ss-standing", "44.3", "--ll-standing", "62.2", "--pt-sitting", "36.8", "--ss-sitting", "24.6", "--ll-sitting", "45.9", "--json"];
+    // Patient p0646 of `python3 scripts/generate_patients.py 1000 14` (L5–L4 and L4–L3 fused,
+    // fitted stiffness factor 0.70, a strained motion): the cold solve and its restarts end
+    // unconverged, and the same patient's normal spine, solved and continued to this spine,
+    // converges. Until 2026-12-24 only the activities' solver (`simulate`) took that
+    // continuation; `optimize-cup`, `batch` and the page reported such patients "stalled". Now
+    // `SitToStand::solve` takes it for every command. (The patients this test used before are
+    // finished earlier now: p0083 by the exact restart since 2026-12-25, p0975 by its first cold
+    // attempt since the ligaments' slack clamps are smoothed: docs/sit-to-stand.md, "The exact
+    // restart" and "The ligaments' slack point".)
+    let radiographs = [
+        "--pi", "43.4", "--pt-standing", "22.0", "--ss-standing", "21.4", "--ll-standing", "61.9", "--pt-sitting", "43.6", "--ss-sitting", "-0.3", "--ll-sitting", "43.0", "--fused", "L5-L4,L4-L3", "--json",
+    ];
     let run = |command: &str| -> serde_json::Value {
         let out = hipspine(&[&[command][..], &radiographs[..]].concat());
         assert!(out.status.success(), "{command}: {}", String::from_utf8_lossy(&out.stderr));
@@ -199,12 +203,17 @@ fn a_patient_whose_cold_solve_does_not_converge_gets_one_answer_from_every_comma
     assert_eq!(sim["peak_hip_flexion_deg"], cup["peak_hip_flexion_deg"]);
     // and the answer is the spine continuation's
     let converged = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
-    let patient = Radiographs { pi_deg: Some(61.4), pt_standing_deg: Some(17.1), ss_standing_deg: Some(44.3), ll_standing_deg: Some(62.2), pt_sitting_deg: Some(36.8), ss_sitting_deg: Some(24.6), ll_sitting_deg: Some(45.9), ..Default::default() };
-    let fit = fit_radiographs(&Scenario::default(), &converged, &patient).unwrap();
+    let patient = Radiographs { pi_deg: Some(43.4), pt_standing_deg: Some(22.0), ss_standing_deg: Some(21.4), ll_standing_deg: Some(61.9), pt_sitting_deg: Some(43.6), ss_sitting_deg: Some(-0.3), ll_sitting_deg: Some(43.0), ..Default::default() };
+    use hipspine::spine::LumbarLevel;
+    let fused = Scenario { name: "custom".into(), fused_levels: vec![LumbarLevel::L5L4, LumbarLevel::L4L3], ..Scenario::default() };
+    let fit = fit_radiographs(&fused, &converged, &patient).unwrap();
     let sol = SitToStand::new().solve(&fit.scenario, &fit.settings).unwrap();
     let last = sol.attempts.last().unwrap();
     assert_eq!((last.kind, last.status), ("spine continuation", hipspine::sts::SolveStatus::Converged));
-    assert_eq!(serde_json::json!(sol.result.peak_hip_flexion_deg), sim["peak_hip_flexion_deg"]);
+    // the library's number printed and read back as the CLI's was (serde_json's default float
+    // parser can land one ulp off the printed shortest form: p0646's 108.66729810001779)
+    let printed: serde_json::Value = serde_json::from_str(&serde_json::to_string(&sol.result.peak_hip_flexion_deg).unwrap()).unwrap();
+    assert_eq!(printed, sim["peak_hip_flexion_deg"]);
 }
 
 #[test]
@@ -260,6 +269,53 @@ fn a_cold_solve_that_ends_near_its_optimum_unconverged_is_finished_by_the_exact_
             assert_eq!(sol.problem.options.hessian, HessianMode::ExactTape, "{id}");
         }
     }
+}
+
+#[test]
+fn a_motion_whose_optimum_puts_a_ligament_at_its_slack_point_converges_in_its_first_attempt() {
+    // Patient p0301 of `python3 scripts/generate_patients.py 1000 14` (fitted stiffness factor
+    // 1.17, not strained). With the ligaments' slack clamps exact its solve ended `stalled` after
+    // 1,078 iterations, every attempt cycling where the S1–L5 anterior longitudinal ligament goes
+    // slack (docs/sit-to-stand.md, "The ligaments' slack point"). With them smoothed
+    // (`problem::LIGAMENT_SLACK_SMOOTHING_N`) the first cold attempt converges, and the optimum
+    // has a ligament inside the smoothing window, where the exact law has its kink.
+    use hipspine::spine::{geometry, ligament, LumbarLevel, NEUTRAL_ANGLE_RAD};
+    use hipspine::sts::{problem::LIGAMENT_SLACK_SMOOTHING_N, SolveStatus};
+    let p0301 = Radiographs {
+        pi_deg: Some(55.7),
+        pt_standing_deg: Some(22.6),
+        ss_standing_deg: Some(33.1),
+        ll_standing_deg: Some(49.9),
+        pt_sitting_deg: Some(47.3),
+        ss_sitting_deg: Some(8.4),
+        ll_sitting_deg: Some(36.1),
+        ..Default::default()
+    };
+    let converged = StsSettings { transcription: hipspine::sts::Transcription::Converged, ..StsSettings::default() };
+    let fit = fit_radiographs(&Scenario::default(), &converged, &p0301).unwrap();
+    let sol = SitToStand::new().solve(&fit.scenario, &fit.settings).unwrap();
+    let kinds: Vec<(&str, SolveStatus)> = sol.attempts.iter().map(|a| (a.kind, a.status)).collect();
+    eprintln!("p0301: {} after {} iterations, {kinds:?}", sol.result.status, sol.result.iterations);
+    assert_eq!(kinds, vec![("cold", SolveStatus::Converged)]);
+    assert!(!sol.result.is_strained());
+    // the elastic force F_k of every ligament that can go slack (c < 0), at every point
+    let k = fit.scenario.stiffness_factor;
+    let mut closest = f64::INFINITY;
+    for p in 0..sol.ocp.time.len() {
+        for (l, level) in LumbarLevel::ALL.iter().enumerate() {
+            let theta = sol.ocp.state[3 + l][p] + NEUTRAL_ANGLE_RAD[l];
+            for path in geometry::level_geometry(*level).paths.iter() {
+                let params = path.ligament.params().scaled(k);
+                if params.c_n < 0.0 {
+                    let (u, _) = geometry::rotate_upper(path.upper_mm, theta);
+                    let (dx, dy) = (u[0] - path.lower_mm[0], u[1] - path.lower_mm[1]);
+                    let fk = ligament::elastic_force(&params, (dx * dx + dy * dy).sqrt() - path.rest_length_mm());
+                    closest = closest.min(fk.abs());
+                }
+            }
+        }
+    }
+    assert!(closest < LIGAMENT_SLACK_SMOOTHING_N, "the ligament closest to slack carries {closest} N");
 }
 
 #[test]

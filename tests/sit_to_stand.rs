@@ -338,8 +338,10 @@ fn seat_generalised_force_matches_virtual_work() {
     }
 }
 
-/// The smoothed passive law differs from the model's by at most ½·|Δp3|·ε·k and has a
-/// continuous slope across the disc's branch switch (the geometric zero).
+/// The smoothed passive law differs from the model's by at most ½·|Δp3|·ε·k (the disc) plus
+/// 3w/16 N on a 0.1 m arm for each of the three ligaments that can go slack, and has a continuous
+/// slope across the disc's branch switch (the geometric zero). (The ligaments' ramps:
+/// tests/spine_unit.rs.)
 #[test]
 fn smoothed_disc_law_is_close_and_has_a_continuous_slope() {
     let m = &normal().problem.functions.model;
@@ -357,7 +359,8 @@ fn smoothed_disc_law_is_close_and_has_a_continuous_slope() {
         qq[j] = q;
         let s = smooth_passive_torques(m, &qq, &[0.0; 10])[j];
         let p = hipspine::model::passive_torques(m, &qq, &[0.0; 10])[j];
-        assert!((s - p).abs() <= 0.5 * 25.145 * problem::DISC_KINK_SMOOTHING_RAD + 1e-12, "{q}: {s} vs {p}");
+        let ligaments = 3.0 * 3.0 * problem::LIGAMENT_SLACK_SMOOTHING_N / 16.0 * 0.1;
+        assert!((s - p).abs() <= 0.5 * 25.145 * problem::DISC_KINK_SMOOTHING_RAD + ligaments + 1e-12, "{q}: {s} vs {p}");
     }
 }
 

@@ -9,7 +9,7 @@
 //! `u = ID(q, q̇, q̈) − passive(q, q̇) − Qseat`, with `Qseat_j = s_j (x_hip − x_j) F_seat`
 //! the generalised force of the seat reaction (only the ankle and knee move the hip point).
 
-use crate::model::{kinematics, passive_torques, point_dynamics, Model, FIRST_LUMBAR_JOINT, N_JOINTS};
+use crate::model::{kinematics, point_dynamics, Model, FIRST_LUMBAR_JOINT, N_JOINTS};
 use crate::spine::disc::{EXTENSION, FLEXION};
 use crate::spine::{LumbarLevel, NEUTRAL_ANGLE_RAD};
 use crate::scalar::Scalar;
@@ -32,7 +32,17 @@ pub const C_FUSED: usize = N + 7; // q_j − c_k ∈ ±half range, one per fused
 /// Half-width (rad) of the C¹ smoothing of the disc law's kink at the geometric zero: 0.5°.
 pub const DISC_KINK_SMOOTHING_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
-/// The passive joint torques of the model (N·m) with the one kink of the disc law smoothed.
+/// Half-width (N) of the C² smoothing of the slack clamps of the ligaments that can go slack
+/// (ALL, PLL, CL: `crate::spine::ligament::ligament_force_smoothed`): 0.01 N. A stiffness-
+/// factor-1 ALL carries 4 N/mm at its slack point, so that is 0.0025 mm of elongation; each such
+/// force is at most 3·0.01/16 ≈ 0.0019 N above the model's, and only within 0.01 N of slack.
+/// The cohort motion seen to stall on the kink (p0301, docs/sit-to-stand.md, "The ligaments'
+/// slack point") converges with 0.001 N (104 iterations) to 1 N (63–70) and stalls with
+/// 0.0001 N; 0.01 N is a decade inside that range, and the plan is the same to 0.0003° across it.
+pub const LIGAMENT_SLACK_SMOOTHING_N: f64 = 0.01;
+
+/// The passive joint torques of the model (N·m) with the kinks of the disc law and of the
+/// ligaments' slack clamps smoothed.
 ///
 /// Table 2's disc law has a linear term p3·|φ| whose slope differs between the branches
 /// (flexion −1.523, extension 23.622 N·m/rad): the torque's slope jumps by 25 N·m/rad at the
@@ -40,8 +50,17 @@ pub const DISC_KINK_SMOOTHING_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// Here p3·|φ| is read as its even part ½(p3f − p3e)·|φ| plus the odd, smooth ½(p3f + p3e)·φ,
 /// and |φ| in the even part is replaced by √(φ² + ε²) − ε with ε = 0.5°: the torque changes by
 /// at most ½·25.1·ε·k ≈ 0.11·k N·m (k the stiffness factor), at φ = 0 only.
+///
+/// A ligament that can go slack (c < 0 in Table 2: ALL, PLL, CL) carries F = max(0, F_k): its
+/// slope in the elongation jumps from 0 to about 4 N/mm (ALL) where it goes slack, another kink
+/// Newton's method cycles on when the optimum puts a ligament there. Its clamps are
+/// [`LIGAMENT_SLACK_SMOOTHING_N`]-wide C² ramps here (`crate::spine::passive_torques_smoothed`).
 pub fn smooth_passive_torques<S: Scalar>(model: &Model, q: &[S; N], qd: &[S; N]) -> [S; N] {
-    let mut t = passive_torques(model, q, qd);
+    let mut t = [S::zero(); N];
+    for (k, level) in LumbarLevel::ALL.iter().enumerate() {
+        let j = FIRST_LUMBAR_JOINT + k;
+        t[j] = crate::spine::passive_torques_smoothed(*level, q[j], qd[j], model.spine.stiffness_factor, LIGAMENT_SLACK_SMOOTHING_N).total();
+    }
     let b = 0.5 * (FLEXION.p3 - EXTENSION.p3) * model.spine.stiffness_factor;
     let eps = DISC_KINK_SMOOTHING_RAD;
     for (k, level) in LumbarLevel::ALL.iter().enumerate() {
