@@ -131,7 +131,7 @@ fn a_warm_start_at_the_tolerance_stops_on_the_barrier_problems_solution() {
     assert_eq!(sts_nlp_options(&s).warm_start_mu, 1e-7);
     assert_eq!(sts_nlp_options(&StsSettings::default()).warm_start_mu, 1e-6, "the paper's mesh keeps 1e-6");
     let sc = Scenario::named("fusion-L5-L4-L3").unwrap();
-    let stepped = Scenario { stiffness_factor: 1.2, name: "custom".into(), ..sc.clone() };
+    let stepped = Scenario { stiffness_factor: 1.1, name: "custom".into(), ..sc.clone() };
     let direct = SitToStand::new().solve_direct(&stepped, &s, None).unwrap().result;
     let mut sts = SitToStand::new();
     let cold = sts.solve(&sc, &s).unwrap();

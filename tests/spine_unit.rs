@@ -113,6 +113,44 @@ fn the_smoothed_ligament_law_is_the_model_law_away_from_slack_and_has_a_continuo
             }
         }
     }
+    // across the window of each ligament that can go slack, both sides of its slack point, with
+    // the damping factor: never below the model's force, never more than 3w/16·(1 + f·dε/dt) above
+    let slack_of = |p: &LigamentParams| {
+        let (mut lo, mut hi) = (-40.0, 40.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if elastic_force(p, mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let (mut taut, mut slack_side) = (0, 0);
+    for l in [Ligament::All, Ligament::Pll, Ligament::Cl] {
+        for k in [1.0, 2.0] {
+            let p = l.params().scaled(k);
+            let e0 = slack_of(&p);
+            let slope = elastic_force(&p, Dual::<1>::var(e0, 0)).eps[0];
+            for j in -40..=40 {
+                let e = e0 + j as f64 * 0.05 * w / slope; // F_k from −2w to 2w
+                let fk = elastic_force(&p, e);
+                for rate in [-50.0, 0.0, 50.0] {
+                    let (exact, smooth) = (ligament_force(&p, e, rate), ligament_force_smoothed(&p, e, rate, w));
+                    let bound = 3.0 * w / 16.0 * (1.0 + rate * 0.01);
+                    if fk.abs() >= w {
+                        assert_eq!(smooth, exact, "{} ×{k} at F_k = {fk}", l.name());
+                    } else {
+                        assert!(smooth >= exact && smooth - exact <= bound + 1e-15, "{} ×{k} at F_k = {fk}, {rate} mm/s: {smooth} vs {exact}", l.name());
+                        taut += (fk > 0.0) as usize;
+                        slack_side += (fk < 0.0) as usize;
+                    }
+                }
+            }
+        }
+    }
+    assert!(taut > 100 && slack_side > 100, "{taut} taut and {slack_side} slack samples inside the window");
     // ALL at its slack point (F_k = 0, by bisection): the model's slope jumps from 0 to ≈ 4 N/mm,
     // the smoothed one is continuous, and its dual derivative is the difference quotient
     let p = ligament::ALL;

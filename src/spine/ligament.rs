@@ -6,7 +6,8 @@
 //! large stretch (ALL 31, ISL 18 N/mm), the scale of published lumbar ligament stiffnesses
 //! (Pintar et al. 1992: ALL 33, ISL 11.5 N/mm). The law is used exactly as printed:
 //! F_k(0) > 0 is an in-situ pretension (ALL, PLL, FL), F_k < 0 means the ligament is slack
-//! (tension only: the force is then zero). No offset is applied.
+//! (tension only: the force is then zero). No offset is applied. (The optimal-control problem
+//! rounds the slack clamp over ±0.01 N: [`ligament_force_smoothed`].)
 
 use crate::scalar::Scalar;
 

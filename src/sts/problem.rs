@@ -35,7 +35,8 @@ pub const DISC_KINK_SMOOTHING_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// Half-width (N) of the C² smoothing of the slack clamps of the ligaments that can go slack
 /// (ALL, PLL, CL: `crate::spine::ligament::ligament_force_smoothed`): 0.01 N. A stiffness-
 /// factor-1 ALL carries 4 N/mm at its slack point, so that is 0.0025 mm of elongation; each such
-/// force is at most 3·0.01/16 ≈ 0.0019 N above the model's, and only within 0.01 N of slack.
+/// force is at most 3·0.01/16 ≈ 0.0019 N (times 1 + f·dε/dt when lengthening) above the model's,
+/// and only within 0.01 N of slack.
 /// The cohort motion seen to stall on the kink (p0301, docs/sit-to-stand.md, "The ligaments'
 /// slack point") converges with 0.001 N (104 iterations) to 1 N (63–70) and stalls with
 /// 0.0001 N; 0.01 N is a decade inside that range, and the plan is the same to 0.0003° across it.
