@@ -35,9 +35,7 @@ fn main() {
                 if params.c_n >= 0.0 {
                     continue;
                 }
-                let (u, _) = geometry::rotate_upper(path.upper_mm, theta);
-                let (dx, dy) = (u[0] - path.lower_mm[0], u[1] - path.lower_mm[1]);
-                let fk = ligament::elastic_force(&params, (dx * dx + dy * dy).sqrt() - path.rest_length_mm());
+                let fk = ligament::elastic_force(&params, path.elongation_mm(theta));
                 if fk.abs() < 0.05 {
                     println!("  point {p:2} (t = {:.3} s, {:3.0} % of the motion) {level:?} {}: F_k = {fk:+.5} N", ocp.time[p], 100.0 * ocp.time[p] / ocp.time[ocp.time.len() - 1], path.ligament.name());
                 }

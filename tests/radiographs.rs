@@ -307,10 +307,7 @@ fn a_motion_whose_optimum_puts_a_ligament_at_its_slack_point_converges_in_its_fi
             for path in geometry::level_geometry(*level).paths.iter() {
                 let params = path.ligament.params().scaled(k);
                 if params.c_n < 0.0 {
-                    let (u, _) = geometry::rotate_upper(path.upper_mm, theta);
-                    let (dx, dy) = (u[0] - path.lower_mm[0], u[1] - path.lower_mm[1]);
-                    let fk = ligament::elastic_force(&params, (dx * dx + dy * dy).sqrt() - path.rest_length_mm());
-                    closest = closest.min(fk.abs());
+                    closest = closest.min(ligament::elastic_force(&params, path.elongation_mm(theta)).abs());
                 }
             }
         }

@@ -151,19 +151,10 @@ fn the_smoothed_ligament_law_is_the_model_law_away_from_slack_and_has_a_continuo
         }
     }
     assert!(taut > 100 && slack_side > 100, "{taut} taut and {slack_side} slack samples inside the window");
-    // ALL at its slack point (F_k = 0, by bisection): the model's slope jumps from 0 to ≈ 4 N/mm,
-    // the smoothed one is continuous, and its dual derivative is the difference quotient
+    // ALL at its slack point (F_k = 0): the model's slope jumps from 0 to ≈ 4 N/mm, the smoothed
+    // one is continuous, and its dual derivative is the difference quotient
     let p = ligament::ALL;
-    let (mut lo, mut hi) = (-20.0, 0.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if elastic_force(&p, mid) < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let slack = 0.5 * (lo + hi);
+    let slack = slack_of(&p);
     let slope = |e: f64, smooth: bool| {
         let x = Dual::<1>::var(e, 0);
         if smooth { ligament_force_smoothed(&p, x, Dual::cst(0.0), w).eps[0] } else { ligament_force(&p, x, Dual::cst(0.0)).eps[0] }
@@ -300,6 +291,8 @@ fn ligament_moment_equals_force_times_lever_arm_at_small_rotation() {
     let len = ((u[0] - pll.lower_mm[0]).powi(2) + (u[1] - pll.lower_mm[1]).powi(2)).sqrt();
     let eps = len - pll.rest_length_mm();
     assert_close(eps, xc * th, 0.05 * xc * th, "PLL elongation ≈ arm·θ");
+    assert_eq!(pll.elongation_mm(th), eps, "LigamentPath::elongation_mm");
+    assert_eq!(pll.elongation_mm(0.0), 0.0);
     let f = ligament_force(&ligament::PLL, eps, 0.0);
     assert_close(parts.ligaments[1], -f * xc / 1000.0, 0.05 * f * xc / 1000.0, "PLL torque ≈ −F·arm");
     assert!(parts.ligaments[1] < 0.0);

@@ -47,6 +47,14 @@ impl LigamentPath {
         let dy = self.upper_mm[1] - self.lower_mm[1];
         (dx * dx + dy * dy).sqrt()
     }
+
+    /// Elongation ε (mm) from the rest length when the upper vertebra is rotated by `theta_rad`
+    /// from the geometric zero about the COR ([`rotate_upper`]).
+    pub fn elongation_mm(&self, theta_rad: f64) -> f64 {
+        let (u, _) = rotate_upper(self.upper_mm, theta_rad);
+        let (dx, dy) = (u[0] - self.lower_mm[0], u[1] - self.lower_mm[1]);
+        (dx * dx + dy * dy).sqrt() - self.rest_length_mm()
+    }
 }
 
 /// The geometry of one lumbar joint.
