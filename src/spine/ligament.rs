@@ -146,7 +146,7 @@ pub fn smooth_ramp<S: Scalar>(x: S, w: f64) -> S {
 /// (c < 0: ALL, PLL, CL) the slack clamp max(0, F_k) is a [`smooth_ramp`] of half-width
 /// `width_n` (N): the force is then C² in the elongation where it is not shortening faster than
 /// 100 mm/s (the damped clamp F ≤ 0, left as it is), equal to [`ligament_force`] wherever
-/// |F_k| ≥ `width_n` (so exactly 0 for a slack ligament), and at most 3·`width_n`/16·(1 + f·dε/dt)
+/// |F_k| ≥ `width_n` (so exactly 0 for one slack by that much), and at most 3·`width_n`/16·(1 + f·dε/dt)
 /// above it elsewhere. The others (c ≥ 0: FL, ISL, SSL) have F_k > 0 at every elongation, so no
 /// slack kink: [`ligament_force`] unchanged.
 #[inline]

@@ -54,8 +54,8 @@ pub const LIGAMENT_SLACK_SMOOTHING_N: f64 = 0.01;
 ///
 /// A ligament that can go slack (c < 0 in Table 2: ALL, PLL, CL) carries F = max(0, F_k): its
 /// slope in the elongation jumps from 0 to about 4 N/mm (ALL) where it goes slack, another kink
-/// Newton's method cycles on when the optimum puts a ligament there. Its clamps are
-/// [`LIGAMENT_SLACK_SMOOTHING_N`]-wide C² ramps here (`crate::spine::passive_torques_smoothed`).
+/// Newton's method cycles on when the optimum puts a ligament there. That slack clamp is a
+/// C² ramp of half-width [`LIGAMENT_SLACK_SMOOTHING_N`] here (`crate::spine::passive_torques_smoothed`).
 pub fn smooth_passive_torques<S: Scalar>(model: &Model, q: &[S; N], qd: &[S; N]) -> [S; N] {
     let mut t = [S::zero(); N];
     for (k, level) in LumbarLevel::ALL.iter().enumerate() {
