@@ -116,7 +116,12 @@ pub fn ligament_force<S: Scalar>(p: &LigamentParams, elongation_mm: S, elongatio
     if fk.re() <= 0.0 {
         return S::zero();
     }
-    // Eq. (1) and (3).
+    damped(fk, elongation_rate_mm_s)
+}
+
+/// Eq. (1) and (3) on a tension `fk` ≥ 0: F = F_k + f·F_k·dε/dt, clamped at zero.
+#[inline]
+fn damped<S: Scalar>(fk: S, elongation_rate_mm_s: S) -> S {
     let f = fk + fk * (elongation_rate_mm_s * (LIGAMENT_DAMPING_S_PER_M / 1000.0));
     if f.re() <= 0.0 {
         S::zero()
@@ -154,13 +159,6 @@ pub fn ligament_force_smoothed<S: Scalar>(p: &LigamentParams, elongation_mm: S, 
     if p.c_n >= 0.0 {
         return ligament_force(p, elongation_mm, elongation_rate_mm_s);
     }
-    let fk = smooth_ramp(elastic_force(p, elongation_mm), width_n);
-    // Eq. (1) and (3); the damped clamp as in `ligament_force` (F ≤ 0 only when shortening
-    // faster than 100 mm/s, and then exactly 0 for a slack ligament as well)
-    let f = fk + fk * (elongation_rate_mm_s * (LIGAMENT_DAMPING_S_PER_M / 1000.0));
-    if f.re() <= 0.0 {
-        S::zero()
-    } else {
-        f
-    }
+    // the damped clamp as in `ligament_force` (F ≤ 0 only when shortening faster than 100 mm/s)
+    damped(smooth_ramp(elastic_force(p, elongation_mm), width_n), elongation_rate_mm_s)
 }

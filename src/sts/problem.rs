@@ -58,14 +58,11 @@ pub const LIGAMENT_SLACK_SMOOTHING_N: f64 = 0.01;
 /// C² ramp of half-width [`LIGAMENT_SLACK_SMOOTHING_N`] here (`crate::spine::passive_torques_smoothed`).
 pub fn smooth_passive_torques<S: Scalar>(model: &Model, q: &[S; N], qd: &[S; N]) -> [S; N] {
     let mut t = [S::zero(); N];
-    for (k, level) in LumbarLevel::ALL.iter().enumerate() {
-        let j = FIRST_LUMBAR_JOINT + k;
-        t[j] = crate::spine::passive_torques_smoothed(*level, q[j], qd[j], model.spine.stiffness_factor, LIGAMENT_SLACK_SMOOTHING_N).total();
-    }
     let b = 0.5 * (FLEXION.p3 - EXTENSION.p3) * model.spine.stiffness_factor;
     let eps = DISC_KINK_SMOOTHING_RAD;
     for (k, level) in LumbarLevel::ALL.iter().enumerate() {
         let j = FIRST_LUMBAR_JOINT + k;
+        t[j] = crate::spine::passive_torques_smoothed(*level, q[j], qd[j], model.spine.stiffness_factor, LIGAMENT_SLACK_SMOOTHING_N).total();
         let phi = q[j] + NEUTRAL_ANGLE_RAD[level.index()];
         let smooth_abs = (phi * phi + eps * eps).sqrt() - eps;
         // the disc torque enters the passive torque with a minus sign (it resists)
