@@ -3,8 +3,8 @@
 //! run (a) without the filter reset and with the exact attempt's fallback from the warm start
 //! again, as before both; (b) with Ipopt's filter reset (`nlp::SolverOptions::max_filter_resets`);
 //! (c) with the reset and the fallback going on from where the exact attempt stopped when that
-//! reduced the optimality error (the planner's). Iterations, filter resets, status and the peak
-//! hip flexion of each.
+//! reduced the optimality error (the planner's). Iterations, filter resets, status, the NLP's
+//! objective and the peak hip flexion of each.
 //!
 //! `cargo run --release --example warm_filter_reset [paper|converged] [STEPS]`: the five
 //! activities for normal, stiff, fusion-S1-L5-L4 and fused-stiff-S1-L5-L4 after each stiffness
@@ -51,7 +51,15 @@ fn main() {
                     totals[k].1 += usize::from(!r.status.is_converged());
                     peaks[k] = r.peak_hip_flexion_deg;
                     all &= r.status.is_converged();
-                    line += &format!(" | {:3} it {} resets {:>15} hip {:8.3}° {:6.0} ms", r.iterations, resets, r.status.to_string(), r.peak_hip_flexion_deg, ms);
+                    line += &format!(
+                        " | {:3} it {} resets {:>15} objective {:.8} hip {:8.3}° {:6.0} ms",
+                        r.iterations,
+                        resets,
+                        r.status.to_string(),
+                        warm.solution.ocp.nlp.objective,
+                        r.peak_hip_flexion_deg,
+                        ms
+                    );
                 }
                 solver.set_warm_variants(WarmVariants::default());
                 if all {
