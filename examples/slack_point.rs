@@ -9,7 +9,7 @@
 
 use hipspine::radiograph::batch::parse_patients_csv;
 use hipspine::radiograph::fit_radiographs;
-use hipspine::spine::{geometry, ligament, LumbarLevel, NEUTRAL_ANGLE_RAD};
+use hipspine::spine::{slack_able_elastic_forces, LumbarLevel};
 use hipspine::sts::{SitToStand, StsSettings, Transcription};
 
 fn main() {
@@ -29,15 +29,9 @@ fn main() {
     let ocp = &sol.ocp;
     for p in 0..ocp.time.len() {
         for (l, level) in LumbarLevel::ALL.iter().enumerate() {
-            let theta = ocp.state[3 + l][p] + NEUTRAL_ANGLE_RAD[l];
-            for path in geometry::level_geometry(*level).paths.iter() {
-                let params = path.ligament.params().scaled(k);
-                if params.c_n >= 0.0 {
-                    continue;
-                }
-                let fk = ligament::elastic_force(&params, path.elongation_mm(theta));
+            for (ligament, fk) in slack_able_elastic_forces(*level, ocp.state[3 + l][p], k) {
                 if fk.abs() < 0.05 {
-                    println!("  point {p:2} (t = {:.3} s, {:3.0} % of the motion) {level:?} {}: F_k = {fk:+.5} N", ocp.time[p], 100.0 * ocp.time[p] / ocp.time[ocp.time.len() - 1], path.ligament.name());
+                    println!("  point {p:2} (t = {:.3} s, {:3.0} % of the motion) {level:?} {}: F_k = {fk:+.5} N", ocp.time[p], 100.0 * ocp.time[p] / ocp.time[ocp.time.len() - 1], ligament.name());
                 }
             }
         }

@@ -279,7 +279,7 @@ fn a_motion_whose_optimum_puts_a_ligament_at_its_slack_point_converges_in_its_fi
     // slack (docs/sit-to-stand.md, "The ligaments' slack point"). With them smoothed
     // (`problem::LIGAMENT_SLACK_SMOOTHING_N`) the first cold attempt converges, and the optimum
     // has a ligament inside the smoothing window, where the exact law has its kink.
-    use hipspine::spine::{geometry, ligament, LumbarLevel, NEUTRAL_ANGLE_RAD};
+    use hipspine::spine::{slack_able_elastic_forces, LumbarLevel};
     use hipspine::sts::{problem::LIGAMENT_SLACK_SMOOTHING_N, SolveStatus};
     let p0301 = Radiographs {
         pi_deg: Some(55.7),
@@ -303,12 +303,8 @@ fn a_motion_whose_optimum_puts_a_ligament_at_its_slack_point_converges_in_its_fi
     let mut closest = f64::INFINITY;
     for p in 0..sol.ocp.time.len() {
         for (l, level) in LumbarLevel::ALL.iter().enumerate() {
-            let theta = sol.ocp.state[3 + l][p] + NEUTRAL_ANGLE_RAD[l];
-            for path in geometry::level_geometry(*level).paths.iter() {
-                let params = path.ligament.params().scaled(k);
-                if params.c_n < 0.0 {
-                    closest = closest.min(ligament::elastic_force(&params, path.elongation_mm(theta)).abs());
-                }
+            for (_, fk) in slack_able_elastic_forces(*level, sol.ocp.state[3 + l][p], k) {
+                closest = closest.min(fk.abs());
             }
         }
     }

@@ -572,3 +572,31 @@ fn cli_help_documents_fsu() {
     let s = String::from_utf8(out.stdout).unwrap();
     assert!(s.contains("fsu") && s.contains("--stiffness") && s.contains("--json"));
 }
+
+#[test]
+fn the_ligaments_that_can_go_slack_are_all_pll_and_cl_with_their_elastic_force_at_each_angle() {
+    for level in LumbarLevel::ALL {
+        // at the geometric zero every path is at its rest length (ε = 0):
+        // ALL: 174.5·ln(e^(−9.06/5.625) + 1) − 24.53 = 174.5·0.182117 − 24.53 = 7.2494 N;
+        // PLL: 52.121·ln(e^(−42.971/15.002) + 1) − 2.5 = 52.121·0.055454 − 2.5 = 0.3903 N;
+        // CL: −2.3042 N (the hand computation of `ligament_elastic_force_matches_hand_values`).
+        let zero = -NEUTRAL_ANGLE_RAD[level.index()];
+        let f = slack_able_elastic_forces(level, zero, 1.0);
+        let names: Vec<&str> = f.iter().map(|(l, _)| l.name()).collect();
+        assert_eq!(names, ["ALL", "PLL", "CL"], "{level:?}");
+        for ((_, fk), want) in f.iter().zip([7.2494, 0.3903, -2.3042]) {
+            assert_close(*fk, want, 1e-3, "F_k at the geometric zero");
+        }
+        // a stiffness factor multiplies a and c, so F_k at the same elongation
+        for ((_, f15), (_, f1)) in slack_able_elastic_forces(level, zero, 1.5).iter().zip(&f) {
+            assert_close(*f15, 1.5 * f1, 1e-12, "F_k at factor 1.5");
+        }
+    }
+    // away from zero: the PLL of L5–L4 flexed 0.05 rad from the geometric zero, at the elongation
+    // of `ligament_moment_equals_force_times_lever_arm_at_small_rotation`
+    let level = LumbarLevel::L5L4;
+    let pll = level_geometry(level).paths[1];
+    let f = slack_able_elastic_forces(level, 0.05 - NEUTRAL_ANGLE_RAD[level.index()], 1.0);
+    assert_eq!(f[1].1, elastic_force(&ligament::PLL, pll.elongation_mm(0.05)));
+    assert!(f[1].1 > 0.3903, "flexion stretches the PLL");
+}

@@ -205,6 +205,23 @@ fn passive_torques_with<S: Scalar>(level: LumbarLevel, theta_rad: S, rate_rad_s:
     PassiveTorques { disc: -disc::disc_torque(theta_rad, rate_rad_s, stiffness_factor), ligaments }
 }
 
+/// The elastic force F_k (N, Eq. 2) of each of `level`'s ligaments that can go slack (c < 0 in
+/// Table 2: ALL, PLL, CL), in the order of [`geometry::LevelGeometry::paths`], at `angle_rad`
+/// from the neutral posture (the model's joint angle) on a spine of `stiffness_factor`. Where one
+/// of them is 0 the model's tension-only law has its kink (docs/sit-to-stand.md, "The ligaments'
+/// slack point").
+pub fn slack_able_elastic_forces(level: LumbarLevel, angle_rad: f64, stiffness_factor: f64) -> Vec<(ligament::Ligament, f64)> {
+    let theta = angle_rad + NEUTRAL_ANGLE_RAD[level.index()];
+    geometry::level_geometry(level)
+        .paths
+        .iter()
+        .filter_map(|path| {
+            let p = path.ligament.params().scaled(stiffness_factor);
+            (p.c_n < 0.0).then(|| (path.ligament, ligament::elastic_force(&p, path.elongation_mm(theta))))
+        })
+        .collect()
+}
+
 /// Passive torques of `level` at `angle_rad` from the neutral posture (see [`joint_passive_torque`]).
 pub fn passive_torques<S: Scalar>(level: LumbarLevel, angle_rad: S, rate_rad_s: S, stiffness_factor: f64) -> PassiveTorques<S> {
     passive_torques_geometric(level, angle_rad + NEUTRAL_ANGLE_RAD[level.index()], rate_rad_s, stiffness_factor)
