@@ -75,6 +75,13 @@ impl LigamentParams {
     pub fn scaled(self, factor: f64) -> LigamentParams {
         LigamentParams { a_n: self.a_n * factor, c_n: self.c_n * factor, ..self }
     }
+
+    /// Whether F_k can fall to zero, i.e. the ligament can go slack: c < 0 (ALL, PLL, CL; F_k
+    /// tends to c as the ligament shortens). With c ≥ 0 (FL, ISL, SSL) F_k > 0 at every
+    /// elongation. A stiffness factor (> 0) does not change the answer.
+    pub fn can_go_slack(&self) -> bool {
+        self.c_n < 0.0
+    }
 }
 
 // Table 2 (MohammadiNasrabadi & McPhee), ligament rows; units as read in the module doc.
@@ -156,7 +163,7 @@ pub fn smooth_ramp<S: Scalar>(x: S, w: f64) -> S {
 /// slack kink: [`ligament_force`] unchanged.
 #[inline]
 pub fn ligament_force_smoothed<S: Scalar>(p: &LigamentParams, elongation_mm: S, elongation_rate_mm_s: S, width_n: f64) -> S {
-    if p.c_n >= 0.0 {
+    if !p.can_go_slack() {
         return ligament_force(p, elongation_mm, elongation_rate_mm_s);
     }
     // the damped clamp as in `ligament_force` (F ≤ 0 only when shortening faster than 100 mm/s)

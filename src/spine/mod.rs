@@ -217,7 +217,7 @@ pub fn slack_able_elastic_forces(level: LumbarLevel, angle_rad: f64, stiffness_f
         .iter()
         .filter_map(|path| {
             let p = path.ligament.params().scaled(stiffness_factor);
-            (p.c_n < 0.0).then(|| (path.ligament, ligament::elastic_force(&p, path.elongation_mm(theta))))
+            p.can_go_slack().then(|| (path.ligament, ligament::elastic_force(&p, path.elongation_mm(theta))))
         })
         .collect()
 }
