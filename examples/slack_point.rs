@@ -7,6 +7,7 @@
 //! `python3 scripts/generate_patients.py 1000 14 > p1000.csv`
 //! `cargo run --release --example slack_point p1000.csv p0301`
 
+use hipspine::model::FIRST_LUMBAR_JOINT;
 use hipspine::radiograph::batch::parse_patients_csv;
 use hipspine::radiograph::fit_radiographs;
 use hipspine::spine::{slack_able_elastic_forces, LumbarLevel};
@@ -29,7 +30,7 @@ fn main() {
     let ocp = &sol.ocp;
     for p in 0..ocp.time.len() {
         for (l, level) in LumbarLevel::ALL.iter().enumerate() {
-            for (ligament, fk) in slack_able_elastic_forces(*level, ocp.state[3 + l][p], k) {
+            for (ligament, fk) in slack_able_elastic_forces(*level, ocp.state[FIRST_LUMBAR_JOINT + l][p], k) {
                 if fk.abs() < 0.05 {
                     println!("  point {p:2} (t = {:.3} s, {:3.0} % of the motion) {level:?} {}: F_k = {fk:+.5} N", ocp.time[p], 100.0 * ocp.time[p] / ocp.time[ocp.time.len() - 1], ligament.name());
                 }

@@ -279,6 +279,7 @@ fn a_motion_whose_optimum_puts_a_ligament_at_its_slack_point_converges_in_its_fi
     // slack (docs/sit-to-stand.md, "The ligaments' slack point"). With them smoothed
     // (`problem::LIGAMENT_SLACK_SMOOTHING_N`) the first cold attempt converges, and the optimum
     // has a ligament inside the smoothing window, where the exact law has its kink.
+    use hipspine::model::FIRST_LUMBAR_JOINT;
     use hipspine::spine::{slack_able_elastic_forces, LumbarLevel};
     use hipspine::sts::{problem::LIGAMENT_SLACK_SMOOTHING_N, SolveStatus};
     let p0301 = Radiographs {
@@ -303,7 +304,7 @@ fn a_motion_whose_optimum_puts_a_ligament_at_its_slack_point_converges_in_its_fi
     let mut closest = f64::INFINITY;
     for p in 0..sol.ocp.time.len() {
         for (l, level) in LumbarLevel::ALL.iter().enumerate() {
-            for (_, fk) in slack_able_elastic_forces(*level, sol.ocp.state[3 + l][p], k) {
+            for (_, fk) in slack_able_elastic_forces(*level, sol.ocp.state[FIRST_LUMBAR_JOINT + l][p], k) {
                 closest = closest.min(fk.abs());
             }
         }
