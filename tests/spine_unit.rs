@@ -278,6 +278,31 @@ fn rotation_moves_the_top_anteriorly_in_flexion_and_derivative_is_exact() {
     assert_close(du[1], (a[1] - b[1]) / (2.0 * h), 1e-6, "dy/dθ");
 }
 
+/// `LigamentPath::stretched`, the one computation of a path's stretch: its parts agree with each
+/// other and with `rotate_upper`, and dℓ/dθ with central differences of ℓ, for every ligament of
+/// every level, in flexion and extension.
+#[test]
+fn a_stretched_path_gives_its_length_elongation_and_their_slope() {
+    for level in LumbarLevel::ALL {
+        for path in level_geometry(level).paths {
+            for th in [-0.12, 0.0, 0.07, 0.2] {
+                let st = path.stretched(f64::sin(th), f64::cos(th));
+                let (u, _) = rotate_upper(path.upper_mm, th);
+                assert_eq!(st.upper_mm, u, "{level:?} {:?}", path.ligament);
+                let [dx, dy] = st.lower_to_upper_mm;
+                assert_eq!([dx, dy], [u[0] - path.lower_mm[0], u[1] - path.lower_mm[1]]);
+                assert_eq!(st.length_mm, (dx * dx + dy * dy).sqrt());
+                assert_eq!(st.elongation_mm, st.length_mm - path.rest_length_mm());
+                assert_eq!(path.elongation_mm(th), st.elongation_mm);
+                let h = 1e-6;
+                let len = |t: f64| path.stretched(f64::sin(t), f64::cos(t)).length_mm;
+                let fd = (len(th + h) - len(th - h)) / (2.0 * h);
+                assert_close(st.dlength_dtheta_mm, fd, 1e-6 * (1.0 + fd.abs()), "dℓ/dθ");
+            }
+        }
+    }
+}
+
 #[test]
 fn ligament_moment_equals_force_times_lever_arm_at_small_rotation() {
     // PLL (vertical, at x = −x_c): at small flexion ε ≈ x_c·θ and the flexion torque ≈ −F·x_c.

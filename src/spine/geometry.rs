@@ -51,10 +51,41 @@ impl LigamentPath {
     /// Elongation ε (mm) from the rest length when the upper vertebra is rotated by `theta_rad`
     /// from the geometric zero about the COR ([`rotate_upper`]).
     pub fn elongation_mm(&self, theta_rad: f64) -> f64 {
-        let (u, _) = rotate_upper(self.upper_mm, theta_rad);
-        let (dx, dy) = (u[0] - self.lower_mm[0], u[1] - self.lower_mm[1]);
-        (dx * dx + dy * dy).sqrt() - self.rest_length_mm()
+        self.stretched(theta_rad.sin(), theta_rad.cos()).elongation_mm
     }
+
+    /// The path with the upper vertebra rotated by θ about the COR, given sin θ and cos θ (one
+    /// pair serves a joint's six ligaments, [`rotate_upper_sin_cos`]): the one computation of a
+    /// ligament's stretch that the passive torques (with dual numbers) and the scans of
+    /// [`LigamentPath::elongation_mm`] share.
+    #[inline]
+    pub fn stretched<S: crate::scalar::Scalar>(&self, sin: S, cos: S) -> Stretch<S> {
+        let (upper_mm, du) = rotate_upper_sin_cos(self.upper_mm, sin, cos);
+        let (dx, dy) = (upper_mm[0] - self.lower_mm[0], upper_mm[1] - self.lower_mm[1]);
+        let length_mm = (dx * dx + dy * dy).sqrt();
+        Stretch {
+            upper_mm,
+            lower_to_upper_mm: [dx, dy],
+            length_mm,
+            elongation_mm: length_mm - self.rest_length_mm(),
+            dlength_dtheta_mm: (dx * du[0] + dy * du[1]) / length_mm,
+        }
+    }
+}
+
+/// A ligament path at a rotation ([`LigamentPath::stretched`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stretch<S> {
+    /// The upper insertion, rotated, mm.
+    pub upper_mm: [S; 2],
+    /// From the lower insertion to the upper, mm.
+    pub lower_to_upper_mm: [S; 2],
+    /// Its length ℓ, mm.
+    pub length_mm: S,
+    /// ε = ℓ − the rest length, mm.
+    pub elongation_mm: S,
+    /// dℓ/dθ, mm/rad (so dε/dt = dℓ/dθ · θ̇).
+    pub dlength_dtheta_mm: S,
 }
 
 /// The geometry of one lumbar joint.

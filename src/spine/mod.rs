@@ -184,13 +184,8 @@ fn passive_torques_with<S: Scalar>(level: LumbarLevel, theta_rad: S, rate_rad_s:
     let (sin, cos) = (theta_rad.sin(), theta_rad.cos());
     for (slot, path) in ligaments.iter_mut().zip(g.paths.iter()) {
         let p = path.ligament.params().scaled(stiffness_factor);
-        let (u, du) = geometry::rotate_upper_sin_cos(path.upper_mm, sin, cos);
-        let dx = u[0] - path.lower_mm[0];
-        let dy = u[1] - path.lower_mm[1];
-        let len = (dx * dx + dy * dy).sqrt();
-        let dlen_dtheta = (dx * du[0] + dy * du[1]) / len; // mm/rad
-        let elongation = len - path.rest_length_mm();
-        let rate = dlen_dtheta * rate_rad_s; // mm/s
+        let geometry::Stretch { upper_mm: u, lower_to_upper_mm: [dx, dy], length_mm: len, elongation_mm: elongation, dlength_dtheta_mm } = path.stretched(sin, cos);
+        let rate = dlength_dtheta_mm * rate_rad_s; // mm/s
         let force = match slack_width_n {
             None => ligament::ligament_force(&p, elongation, rate),
             Some(w) => ligament::ligament_force_smoothed(&p, elongation, rate, w),
