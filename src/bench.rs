@@ -311,23 +311,36 @@ fn sts_cold_warm_timings(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: 
 }
 
 /// One numeric LDLᵀ factorisation of the normal spine's sit-to-stand KKT matrix with
-/// `settings` (its pattern, [`crate::nlp::time_kkt_factorisation`]): the sparse linear algebra
-/// of every solver iteration, with the matrix's size and multiply-adds.
-fn kkt_factorisation_timing(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) -> Option<Timing> {
-    let problem = crate::sts::build_problem(&Scenario::named("normal").expect("built in"), settings).ok()?;
+/// `settings` (its pattern, [`crate::nlp::time_kkt_factorisation`]), the sparse linear algebra
+/// of every solver iteration, with the matrix's size and multiply-adds; and one solve with that
+/// factor. Empty if the matrix does not factorise.
+fn kkt_factorisation_timing(now: &dyn Fn() -> f64, settings: &StsSettings, suffix: &str) -> Vec<Timing> {
+    let Ok(problem) = crate::sts::build_problem(&Scenario::named("normal").expect("built in"), settings) else {
+        return Vec::new();
+    };
     let nlp = crate::collocation::Transcription::new(&problem);
-    let (profile, ms) = crate::nlp::time_kkt_factorisation(&nlp, 9, now)?;
-    Some(Timing {
-        name: format!("KKT LDLᵀ factorisation, sit-to-stand{suffix}"),
-        median_ms: ms,
-        note: format!(
-            "dimension {}, {} factor entries, {} supernodes, {:.1} M multiply-adds",
-            profile.dimension,
-            profile.factor_entries,
-            profile.supernodes,
-            profile.flops / 1e6
-        ),
-    })
+    let Some(t) = crate::nlp::time_kkt_factorisation(&nlp, 9, now) else {
+        return Vec::new();
+    };
+    let profile = t.profile;
+    vec![
+        Timing {
+            name: format!("KKT LDLᵀ factorisation, sit-to-stand{suffix}"),
+            median_ms: t.factor_ms,
+            note: format!(
+                "dimension {}, {} factor entries, {} supernodes, {:.1} M multiply-adds",
+                profile.dimension,
+                profile.factor_entries,
+                profile.supernodes,
+                profile.flops / 1e6
+            ),
+        },
+        Timing {
+            name: format!("KKT solve with the factor, sit-to-stand{suffix}"),
+            median_ms: t.solve_ms,
+            note: format!("one right-hand side (one per refinement step); a factorisation takes {:.1} solves' time", t.factor_ms / t.solve_ms),
+        },
+    ]
 }
 
 /// [`run`], then for each transcription of `meshes` other than the paper's (the one [`run`]

@@ -243,11 +243,13 @@ pub struct KktProfile {
 
 /// The KKT matrix of `problem`'s structure at its (clamped) initial point: the Hessian of the
 /// objective alone, Σ = I on every free variable and slack, the static −δ_c: quasi-definite,
-/// so it factorises without perturbation. Returns its profile and the median time (ms, read
-/// with `now`) of `reps` numeric factorisations. A factorisation without pivoting costs the
-/// same for any values of the same pattern, so this times the solver's factorisations of that
-/// problem. `None` if the symbolic analysis or the factorisation fails.
-pub fn time_kkt_factorisation<P: super::NlpProblem>(problem: &P, reps: usize, now: &dyn Fn() -> f64) -> Option<(KktProfile, f64)> {
+/// so it factorises without perturbation. Returns its profile and the median times (ms, read
+/// with `now`) of `reps` numeric factorisations and of one solve with the factor (`reps`
+/// samples of 20 solves). A factorisation without pivoting costs the same for any values of the
+/// same pattern, so this times the solver's factorisations of that problem, and its solves (one
+/// right-hand side; the solver makes one per refinement step). `None` if the symbolic analysis
+/// or the factorisation fails.
+pub fn time_kkt_factorisation<P: super::NlpProblem>(problem: &P, reps: usize, now: &dyn Fn() -> f64) -> Option<KktTiming> {
     use super::formulation::StructureKey;
     let (n, m) = (problem.n_variables(), problem.n_constraints());
     let (mut x_l, mut x_u, mut g_l, mut g_u) = (vec![0.0; n], vec![0.0; n], vec![0.0; m], vec![0.0; m]);
@@ -271,15 +273,45 @@ pub fn time_kkt_factorisation<P: super::NlpProblem>(problem: &P, reps: usize, no
         kkt.vals
     };
     factor.factor(&lay.pattern, &vals)?;
-    let mut times: Vec<f64> = (0..reps.max(1))
+    let factorisations: Vec<f64> = (0..reps.max(1))
         .map(|_| {
             let t = now();
             std::hint::black_box(factor.factor(&lay.pattern, &vals));
             now() - t
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    Some((profile, times[times.len() / 2]))
+    factor.factor(&lay.pattern, &vals)?;
+    // Solves are timed in samples of several: one takes well under a millisecond, and a
+    // browser's clock ticks in 0.1 ms.
+    let rhs: Vec<f64> = (0..lay.pattern.dim).map(|i| (i as f64 * 0.37).sin()).collect();
+    let solves: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t = now();
+            for _ in 0..SOLVES_PER_SAMPLE {
+                let mut x = rhs.clone();
+                factor.solve(std::hint::black_box(&mut x));
+            }
+            (now() - t) / SOLVES_PER_SAMPLE as f64
+        })
+        .collect();
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    Some(KktTiming { profile, factor_ms: median(factorisations), solve_ms: median(solves) })
+}
+
+/// Solves per timed sample in [`time_kkt_factorisation`].
+const SOLVES_PER_SAMPLE: usize = 20;
+
+/// [`time_kkt_factorisation`]'s result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KktTiming {
+    pub profile: KktProfile,
+    /// Median of one numeric factorisation, ms.
+    pub factor_ms: f64,
+    /// Median of one solve with the factor ([`LdltFactor::solve`], one right-hand side), ms.
+    pub solve_ms: f64,
 }
 
 /// Static δ_c: makes the KKT matrix quasi-definite (always factorisable without pivoting); the
@@ -722,7 +754,8 @@ mod tests {
     }
 
     /// HS071's KKT matrix: 4 free variables, 1 slack (the inequality row), 2 rows; it
-    /// factorises, and the timing is a finite, non-negative median of the repetitions.
+    /// factorises, and the timings are medians of the repetitions (a clock that advances 1.5
+    /// per reading).
     #[test]
     fn the_kkt_factorisation_is_timed_on_the_problems_pattern() {
         let clock = std::cell::Cell::new(0.0);
@@ -730,10 +763,12 @@ mod tests {
             clock.set(clock.get() + 1.5);
             clock.get()
         };
-        let (prof, ms) = time_kkt_factorisation(&crate::nlp::problems::Hs071, 5, &now).unwrap();
+        let t = time_kkt_factorisation(&crate::nlp::problems::Hs071, 5, &now).unwrap();
+        let prof = t.profile;
         assert_eq!(prof.dimension, 4 + 1 + 2);
         assert!(prof.matrix_entries > 7 + 8 && prof.flops > 0.0, "{prof:?}");
-        assert_eq!(ms, 1.5, "each repetition reads the clock twice");
+        assert_eq!(t.factor_ms, 1.5, "each repetition reads the clock twice");
+        assert_eq!(t.solve_ms, 1.5 / 20.0, "each sample of 20 solves reads it twice");
     }
 
     #[test]

@@ -41,7 +41,7 @@ mod restoration;
 mod scaling;
 
 pub use ipm::NlpSolver;
-pub use kkt::{time_kkt_factorisation, KktProfile};
+pub use kkt::{time_kkt_factorisation, KktProfile, KktTiming};
 pub use options::{
     AdaptiveMuOptions, IterationInfo, HESSIAN_REUSE_MAX, MuGlobalization, MuOracle, MuStrategy, Solution, SolverOptions, SolverStatus, WarmStart,
 };
