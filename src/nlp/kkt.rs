@@ -280,7 +280,7 @@ pub fn time_kkt_factorisation<P: super::NlpProblem>(problem: &P, reps: usize, no
             now() - t
         })
         .collect();
-    factor.factor(&lay.pattern, &vals)?;
+    // The factor is valid: the timed factorisations repeat the first one's values.
     // Solves are timed in samples of several: one takes well under a millisecond, and a
     // browser's clock ticks in 0.1 ms.
     let rhs: Vec<f64> = (0..lay.pattern.dim).map(|i| (i as f64 * 0.37).sin()).collect();
