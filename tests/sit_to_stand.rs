@@ -627,8 +627,10 @@ fn cli_convergence_follows_the_grids_it_is_given() {
 fn cli_convergence_table10_prints_one_row_per_solve_and_refuses_unknown_methods() {
     let run = |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_hipspine")).args(args).output().unwrap();
     let base = ["convergence", "--table10", "--scenarios", "normal", "--grids", "10", "--methods", "trapezoid", "--direct", "--max-iterations", "3"];
+    // a solve that did not converge: its row says so, and so do stderr and the exit code (3)
     let out = run(&[&base[..], &["--json"]].concat());
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 of the study's 1 solves"), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 1);
@@ -642,7 +644,7 @@ fn cli_convergence_table10_prints_one_row_per_solve_and_refuses_unknown_methods(
     assert!(text.contains("| trapezoid | normal | 10 | iteration-limit |") && text.contains("Observed order"), "{text}");
     // the constraint-curvature Hessian through the same command (3 iterations: the option path)
     let out = run(&[&base[..], &["--json", "--hessian", "gn-constraints", "--curvature-threshold", "0"]].concat());
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v[0]["attempts"], "direct@10:iteration-limit/3");
     // a Hessian reused for two iterations reaches the solver: the whole direct solve on 10

@@ -188,6 +188,7 @@ pub fn run(raw: &[String]) -> Result<(), String> {
         return Err("`--mesh converged` is Hermite–Simpson: give it with `--methods hermite-simpson`".into());
     }
     let mut rows = Vec::new();
+    let mut unconverged = 0usize;
     let mut sts = SitToStand::new();
     for method in &methods {
         let hs = method == "hermite-simpson";
@@ -329,9 +330,16 @@ pub fn run(raw: &[String]) -> Result<(), String> {
                     );
                     let _ = std::io::stderr().flush();
                 }
+                if !sol.result.status.is_converged() {
+                    unconverged += 1;
+                }
                 rows.push(row);
             }
         }
+    }
+    if unconverged > 0 {
+        // the rows show each status; the exit code (3) lets a script find such a study
+        crate::not_converged(&format!("{unconverged} of the study's {} solves", rows.len()), "not converged");
     }
     if json {
         println!(
