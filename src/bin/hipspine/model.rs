@@ -122,7 +122,7 @@ pub fn urdf_text(model: &Model) -> String {
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
     let _ = writeln!(
         s,
-        "<!-- hipspine 10-DoF sagittal skeleton: height {} cm, mass {} kg. Frames: x anterior, y superior, z to the left.\n     Gravity: {} m/s^2 along -y (URDF has no gravity element; set it so in the simulator).\n     Only izz is modelled; ixx and iyy are set equal to it. Joint effort/velocity limits are placeholders. -->",
+        "<!-- hipspine 10-DoF sagittal skeleton: height {} cm, mass {} kg. Frames: x anterior, y superior, z = x cross y, to the right (ISB).\n     Gravity: {} m/s^2 along -y (URDF has no gravity element; set it so in the simulator).\n     Only izz is modelled; ixx and iyy are set equal to it. Joint effort/velocity limits are placeholders. -->",
         p.height_cm, p.mass_kg, model.gravity_m_s2
     );
     let _ = writeln!(s, "<robot name=\"hipspine\">");
